@@ -1,0 +1,146 @@
+"""Foot contact: stance phases, load sharing between the feet, contact points.
+
+Everything here is a function of time and the gait parameters only, never of
+the motion, so the optimisation problem's constraint set is fixed.
+
+Load sharing (double support)
+-----------------------------
+The total ground reaction (from the whole-body inverse dynamics) is split
+between the feet. Over a double support of duration T_ds that begins at the
+leading foot's heel strike, with τ = t − t_HS:
+
+* ``"linear"`` (the paper's D(t)): the trailing foot carries 1 − τ/T_ds of the
+  vertical force, the moment and the fore-aft force.
+* ``"ren2008"`` (Ren, Howard, Ren, Jones 2008, J. Biomech. 41:2750): the
+  trailing foot carries exp(−(2τ/T_ds)³) of the vertical force and moment and
+  k₁ exp(−(2(τ − T_ds/3)/T_ds)²) − 2k₂ τ/T_ds of the fore-aft force, with
+  k₁ = e^{4/9}, k₂ = k₁ e^{−16/9}/2. The vertical share is shifted and
+  rescaled by its end value e^{−8} ≈ 3·10⁻⁴ so that it reaches exactly zero at
+  toe off (no jump in the force).
+
+The leading foot carries the rest. Each foot's share of the moment is
+referred to the foot's *own* contact point (see :mod:`hsi_pin.problem`),
+otherwise both centres of pressure would be forced to the whole-body one,
+between the feet.
+
+Contact points
+--------------
+While the heel is on the ground (heel strike to heel off) and while the toe
+is (foot flat to toe off) the contact point sits on the ground and does not
+slide; the centre of pressure lies within ``cop_margin`` of the heel point in
+the heel-only phase, between heel and toe when the foot is flat, and within
+``cop_margin`` of the toe point in the toe-only phase (contact patches of
+finite size: heel pad, forefoot and toes).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .gait import GaitParameters
+from .walker import SIDES
+
+_K1 = math.exp(4.0 / 9.0)
+_K2 = _K1 * math.exp(-16.0 / 9.0) / 2.0
+_REN_END = math.exp(-8.0)
+
+
+def trailing_share(tau: np.ndarray, kind: str, component: str) -> np.ndarray:
+    """Share of the trailing foot at τ/T_ds ∈ [0, 1] into double support.
+
+    Parameters
+    ----------
+    tau : ndarray
+        Time since the leading foot's heel strike divided by T_ds.
+    kind : {"linear", "ren2008"}
+    component : {"vertical", "foreaft"}
+        ``"vertical"`` is used for the vertical force and the moment.
+    """
+    tau = np.clip(tau, 0.0, 1.0)
+    if kind == "linear":
+        return 1.0 - tau
+    if component == "vertical":
+        return (np.exp(-((2.0 * tau) ** 3)) - _REN_END) / (1.0 - _REN_END)
+    return _K1 * np.exp(-((2.0 * (tau - 1.0 / 3.0)) ** 2)) - 2.0 * _K2 * tau
+
+
+def stance_position(gait: GaitParameters, t_s: np.ndarray, side: str) -> np.ndarray:
+    """Time since the foot's last heel strike as a fraction of the cycle, in [0, 1)."""
+    shift = 0.0 if side == "l" else 0.5
+    return np.mod(np.asarray(t_s, dtype=float) / gait.cycle_s - shift, 1.0)
+
+
+@dataclass(frozen=True)
+class FootSchedule:
+    """Contact state of one foot at each grid time.
+
+    Attributes
+    ----------
+    stance, heel_contact, toe_contact, swing : ndarray of bool, shape (N,)
+    stance_index : ndarray of int, shape (N,)
+        Which stance (counted from the first heel strike at or before t = 0)
+        a grid time belongs to; used to anchor the no-slip conditions.
+    vertical_share, foreaft_share : ndarray, shape (N,)
+        Shares of the total vertical force (and moment) and fore-aft force.
+    mid_swing : ndarray of bool, shape (N,)
+        The middle half of the swing, where ground clearance is required.
+    """
+
+    stance: np.ndarray
+    heel_contact: np.ndarray
+    toe_contact: np.ndarray
+    swing: np.ndarray
+    mid_swing: np.ndarray
+    stance_index: np.ndarray
+    vertical_share: np.ndarray
+    foreaft_share: np.ndarray
+
+
+def foot_schedule(gait: GaitParameters, t_s: np.ndarray, side: str) -> FootSchedule:
+    """Contact state and load shares of one foot (``"l"`` or ``"r"``) at times t."""
+    if side not in SIDES:
+        raise ValueError(f"side must be one of {SIDES}, got {side!r}")
+    t_s = np.asarray(t_s, dtype=float)
+    u = stance_position(gait, t_s, side)
+    d = gait.double_support_fraction
+    stance_len = gait.stance_fraction
+    # a small tolerance keeps grid nodes that fall exactly on an event in the
+    # intended phase despite rounding
+    eps = 1e-9
+    stance = u < stance_len - eps
+    s_u = u / stance_len
+    heel = stance & (s_u <= gait.heel_off_fraction + eps)
+    toe = stance & (s_u >= gait.foot_flat_fraction - eps)
+    swing = ~stance
+    swing_u = (u - stance_len) / (1.0 - stance_len)
+    mid_swing = swing & (swing_u >= 0.25) & (swing_u <= 0.75)
+    shift = 0.0 if side == "l" else 0.5
+    stance_index = np.floor(t_s / gait.cycle_s - shift + eps).astype(int)
+
+    vertical = np.zeros_like(u)
+    foreaft = np.zeros_like(u)
+    single = stance & (u >= d) & (u < 0.5)
+    vertical[single] = foreaft[single] = 1.0
+    leading = u < d  # just after this foot's heel strike: the other foot trails
+    tau_lead = u[leading] / d
+    vertical[leading] = 1.0 - trailing_share(tau_lead, gait.load_sharing, "vertical")
+    foreaft[leading] = 1.0 - trailing_share(tau_lead, gait.load_sharing, "foreaft")
+    trailing = (u >= 0.5) & stance
+    tau_trail = (u[trailing] - 0.5) / d
+    vertical[trailing] = trailing_share(tau_trail, gait.load_sharing, "vertical")
+    foreaft[trailing] = trailing_share(tau_trail, gait.load_sharing, "foreaft")
+    return FootSchedule(stance, heel, toe, swing, mid_swing, stance_index, vertical, foreaft)
+
+
+def contact_points(schedule: FootSchedule) -> tuple[np.ndarray, np.ndarray]:
+    """Which sole points bound the centre of pressure: (back, front), each ``"heel"``/``"toe"``.
+
+    Heel-only phase: (heel, heel); foot flat: (heel, toe); toe-only: (toe, toe).
+    In swing the entries are (heel, heel) and unused (the share is zero).
+    """
+    back = np.where(schedule.heel_contact | ~schedule.stance, "heel", "toe")
+    front = np.where(schedule.toe_contact, "toe", "heel")
+    return back, front

@@ -1,0 +1,240 @@
+"""Cross-check of the two inverse-dynamics paths: Pinocchio RNEA against hand-derived Newton–Euler.
+
+:func:`crosscheck` draws random states of a walker and compares, quantity by
+quantity, :mod:`hsi_pin.dynamics` (Pinocchio) with
+:mod:`hsi_pin.newton_euler` (NumPy, from the paper's eqs 3–4) on two paths:
+
+``free``
+    :func:`~hsi_pin.dynamics.base_wrench`: the wrench (Fx, Fz, My about the
+    base origin) that the motion requires, no foot force acting.
+``feet``
+    :func:`~hsi_pin.dynamics.joint_torques`: random ground forces on both
+    feet; the residual wrench and the six joint torques.
+
+Random states (``numpy.random.default_rng(seed)``, so deterministic)
+----------------------------------------------------------------------
+* base x uniform in [−2, 2] m, base z in [0.7, 1.2] m, base pitch in
+  [−0.4, 0.4] rad;
+* leg joint angles uniform within the model's joint limits (the URDF
+  ``<limit>``; where a limit is missing or infinite, the Winter/AAOS range of
+  :data:`hsi_pin.anthropometry.JOINT_LIMITS_RAD`, times the axis sign);
+* every velocity uniform in [−3, 3] (m/s or rad/s), every acceleration in
+  [−30, 30] (m/s² or rad/s²);
+* support acceleration a_g uniform in [−3, 3] m/s²;
+* per foot, Fz uniform in [0, 1.2 m g] and Fx in [−0.3, 0.3] Fz (N), applied
+  at a uniform random point of the triangle ankle–heel–toe of that foot.
+
+Relative difference
+-------------------
+For a quantity with Pinocchio values b_k and Newton–Euler values a_k over the
+samples k, ``scale`` is the root mean square of b_k over the samples, and
+
+    rel_k = |a_k − b_k| / max(|b_k|, scale),
+
+so that a value that happens to pass near zero is judged against the
+quantity's typical size rather than blowing the ratio up. ``max_rel`` is the
+largest rel_k, ``max_abs`` the largest |a_k − b_k| (in the quantity's unit).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from . import dynamics, newton_euler
+from .anthropometry import JOINT_LIMITS_RAD
+from .walker import JOINTS, Walker, load_walker, planar_body
+
+RELATIVE_DEFINITION = (
+    "rel = |ne - pin| / max(|pin|, scale), scale = RMS of the Pinocchio values of "
+    "that quantity over the samples; max over samples"
+)
+
+_RESIDUALS = (("residual_fx", "N"), ("residual_fz", "N"), ("residual_my", "N m"))
+
+
+@dataclass(frozen=True)
+class QuantityDifference:
+    """Difference of one quantity between the two paths.
+
+    Attributes
+    ----------
+    path : str
+        ``"free"`` (base wrench, no foot force) or ``"feet"`` (with foot forces).
+    quantity : str
+        ``residual_fx``, ``residual_fz``, ``residual_my`` or ``tau_<joint>``.
+    unit : str
+    scale : float
+        RMS of the Pinocchio values over the samples (the relative floor).
+    max_abs : float
+        Largest absolute difference, in ``unit``.
+    max_rel : float
+        Largest relative difference (module docstring).
+    """
+
+    path: str
+    quantity: str
+    unit: str
+    scale: float
+    max_abs: float
+    max_rel: float
+
+
+@dataclass(frozen=True)
+class CrosscheckResult:
+    """Outcome of :func:`crosscheck`.
+
+    Attributes
+    ----------
+    source : str
+        The walker's URDF source.
+    n_samples, seed : int
+    rows : tuple of QuantityDifference
+        Three rows for the ``free`` path, nine for ``feet``.
+    """
+
+    source: str
+    n_samples: int
+    seed: int
+    rows: tuple[QuantityDifference, ...]
+
+    @property
+    def max_rel_error(self) -> float:
+        """Largest relative difference over every quantity and sample (NaN propagates)."""
+        return float(np.max([r.max_rel for r in self.rows]))
+
+    @property
+    def max_abs_error(self) -> float:
+        """Largest absolute difference over every quantity (mixed N and N m)."""
+        return float(np.max([r.max_abs for r in self.rows]))
+
+    def ok(self, rel_tol: float = 1e-9) -> bool:
+        """True if every relative difference is at most ``rel_tol`` (False on NaN)."""
+        return self.max_rel_error <= rel_tol
+
+    def to_dict(self) -> dict:
+        """Plain JSON-serialisable dictionary."""
+        return {
+            "source": self.source,
+            "n_samples": self.n_samples,
+            "seed": self.seed,
+            "relative_definition": RELATIVE_DEFINITION,
+            "max_rel_error": self.max_rel_error,
+            "max_abs_error": self.max_abs_error,
+            "rows": [asdict(r) for r in self.rows],
+        }
+
+    def format_table(self) -> str:
+        """Human-readable table, one row per path and quantity."""
+        head = (f"{'path':<5} {'quantity':<13} {'unit':<4} {'scale (RMS)':>12} "
+                f"{'max abs':>10} {'max rel':>10}")
+        lines = [
+            f"Pinocchio RNEA vs hand-derived Newton-Euler: {self.n_samples} random states, "
+            f"seed {self.seed}, {self.source}",
+            head,
+            "-" * len(head),
+        ]
+        for r in self.rows:
+            lines.append(f"{r.path:<5} {r.quantity:<13} {r.unit:<4} {r.scale:12.4g} "
+                         f"{r.max_abs:10.3g} {r.max_rel:10.3g}")
+        lines.append(f"max relative difference {self.max_rel_error:.3g} "
+                     f"({RELATIVE_DEFINITION})")
+        return "\n".join(lines)
+
+
+def _difference(path: str, quantity: str, unit: str, ne: np.ndarray,
+                ref: np.ndarray) -> QuantityDifference:
+    scale = float(np.sqrt(np.mean(ref**2)))
+    floor = np.maximum(np.abs(ref), max(scale, np.finfo(float).tiny))
+    diff = np.abs(ne - ref)
+    return QuantityDifference(path, quantity, unit, scale, float(diff.max()),
+                              float((diff / floor).max()))
+
+
+def random_states(walker: Walker, n_samples: int, seed: int = 0) -> dict[str, np.ndarray]:
+    """The random inputs of :func:`crosscheck` (see the module docstring).
+
+    Returns
+    -------
+    dict
+        ``q``, ``v``, ``a`` (N, 9); ``a_g`` (N,); ``foot_force_n`` and
+        ``foot_point_m`` (N, 2, 2).
+    """
+    rng = np.random.default_rng(seed)
+    model = walker.model
+    n, nq = n_samples, walker.nq
+    q = np.empty((n, nq))
+    qi = walker.q_index
+    q[:, qi["base_x"]] = rng.uniform(-2.0, 2.0, n)
+    q[:, qi["base_z"]] = rng.uniform(0.7, 1.2, n)
+    q[:, qi["base_pitch"]] = rng.uniform(-0.4, 0.4, n)
+    for j in JOINTS:
+        lo, hi = model.lowerPositionLimit[qi[j]], model.upperPositionLimit[qi[j]]
+        if not (np.isfinite(lo) and np.isfinite(hi) and abs(lo) < 1e3 and abs(hi) < 1e3
+                and hi > lo):
+            lo, hi = sorted(walker.axis_sign[j] * x for x in JOINT_LIMITS_RAD[j.split("_")[0]])
+        q[:, qi[j]] = rng.uniform(lo, hi, n)
+    v = rng.uniform(-3.0, 3.0, (n, nq))
+    a = rng.uniform(-30.0, 30.0, (n, nq))
+    a_g = rng.uniform(-3.0, 3.0, n)
+
+    body = planar_body(walker)
+    kin = newton_euler.kinematics(body, q)
+    weight = walker.total_mass_kg * body.gravity_m_s2
+    force = np.empty((n, 2, 2))
+    point = np.empty((n, 2, 2))
+    for i, side in enumerate(("l", "r")):
+        fz = rng.uniform(0.0, 1.2 * weight, n)
+        force[:, i, 1] = fz
+        force[:, i, 0] = rng.uniform(-0.3, 0.3, n) * fz
+        s, t = rng.uniform(0.0, 1.0, (2, n))
+        fold = s + t > 1.0  # reflect into the triangle
+        s[fold], t[fold] = 1.0 - s[fold], 1.0 - t[fold]
+        ankle = kin.position(f"ankle_{side}")
+        heel = kin.position(f"heel_{side}")
+        toe = kin.position(f"toe_{side}")
+        point[:, i] = ankle + s[:, None] * (heel - ankle) + t[:, None] * (toe - ankle)
+    return {"q": q, "v": v, "a": a, "a_g": a_g, "foot_force_n": force, "foot_point_m": point}
+
+
+def crosscheck(walker: Walker | None = None, n_samples: int = 200,
+               seed: int = 0) -> CrosscheckResult:
+    """Compare the Pinocchio and the hand-derived Newton–Euler inverse dynamics.
+
+    Parameters
+    ----------
+    walker : Walker, optional
+        Default: the built-in walker (:func:`hsi_pin.walker.load_walker`).
+    n_samples : int
+        Number of random states (module docstring), at least 1.
+    seed : int
+        Seed of ``numpy.random.default_rng``; the result is deterministic.
+
+    Returns
+    -------
+    CrosscheckResult
+        Per path and quantity, the largest absolute and relative difference.
+    """
+    if not (isinstance(n_samples, (int, np.integer)) and n_samples >= 1):
+        raise ValueError(f"n_samples must be a positive integer, got {n_samples!r}")
+    if walker is None:
+        walker = load_walker()
+    body = planar_body(walker)
+    s = random_states(walker, int(n_samples), seed)
+    q, v, a, a_g = s["q"], s["v"], s["a"], s["a_g"]
+    force, point = s["foot_force_n"], s["foot_point_m"]
+
+    rows: list[QuantityDifference] = []
+    free_pin = dynamics.base_wrench(walker, q, v, a, a_g)
+    free_ne = newton_euler.base_wrench(body, q, v, a, a_g)
+    for k, (name, unit) in enumerate(_RESIDUALS):
+        rows.append(_difference("free", name, unit, free_ne[:, k], free_pin[:, k]))
+
+    tau_pin, res_pin = dynamics.joint_torques(walker, q, v, a, force, point, a_g)
+    tau_ne, res_ne = newton_euler.joint_torques(body, q, v, a, force, point, a_g)
+    for k, (name, unit) in enumerate(_RESIDUALS):
+        rows.append(_difference("feet", name, unit, res_ne[:, k], res_pin[:, k]))
+    for k, j in enumerate(JOINTS):
+        rows.append(_difference("feet", f"tau_{j}", "N m", tau_ne[:, k], tau_pin[:, k]))
+    return CrosscheckResult(walker.source, int(n_samples), int(seed), tuple(rows))

@@ -1,0 +1,216 @@
+"""Inverse dynamics of the walker on a vertically moving support (Pinocchio RNEA).
+
+Conventions
+-----------
+Arrays are vectorised over N time samples: ``q``, ``v``, ``a`` are (N, 9) in
+the walker's q layout (``walker.q_index``). World x forward, z up, y to the
+walker's left; angles and moments about +y, so a positive rotation turns z
+toward x (pitches the trunk forward). Forces in newtons, moments in newton
+metres.
+
+The support (deck) accelerates vertically at ``a_g`` (m/s², positive up).
+The walker's motion is given relative to the support, which carries it as a
+moving frame with no rotation, so every segment feels the extra inertial
+load ``-m_i a_g``: this is the paper's eq. (3), Σ m_i (a_i − g + a_g), and is
+exactly a shift of gravity from −g to −(g + a_g) along z. Pinocchio's RNEA
+reads ``model.gravity`` on every call, so it is set per sample.
+
+External wrench
+---------------
+:func:`base_wrench` returns what the ground must supply for the motion: the
+force (Fx, Fz) and the moment My about the base origin (the HAT frame origin,
+the hip for the built-in walker), world axes. It is the base rows of the
+RNEA with no external force. :func:`wrench_about` moves it to another point.
+
+Joint torques
+-------------
+Torque the parent segment applies on the child about +y (hsi_pin's sign),
+i.e. Pinocchio's generalised force times the joint's ``axis_sign``, in the
+canonical order :data:`hsi_pin.walker.JOINTS`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from .walker import BASE_JOINTS, JOINTS, SIDES, Walker
+
+
+def _as_samples(name: str, x: np.ndarray, width: int) -> np.ndarray:
+    x = np.asarray(x, dtype=float)
+    if x.ndim == 1:
+        x = x[None, :]
+    if x.ndim != 2 or x.shape[1] != width:
+        raise ValueError(f"{name} must have shape (N, {width}), got {x.shape}")
+    return x
+
+
+def _support(a_g: np.ndarray | float | None, n: int) -> np.ndarray:
+    if a_g is None:
+        return np.zeros(n)
+    a_g = np.broadcast_to(np.asarray(a_g, dtype=float), (n,))
+    if not np.all(np.isfinite(a_g)):
+        raise ValueError("support acceleration a_g must be finite")
+    return a_g
+
+
+def gravity_vector(g_m_s2: float, a_g_m_s2: float) -> np.ndarray:
+    """Pinocchio spatial gravity (6,) for a support accelerating at ``a_g`` (up +)."""
+    return np.array([0.0, 0.0, -(g_m_s2 + a_g_m_s2), 0.0, 0.0, 0.0])
+
+
+def rnea(
+    walker: Walker,
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    a_g: np.ndarray | float | None = None,
+    fext: list[list[pin.Force]] | None = None,
+) -> np.ndarray:
+    """Pinocchio RNEA over N samples, gravity shifted by the support acceleration.
+
+    Parameters
+    ----------
+    q, v, a : ndarray, shape (N, nq)
+    a_g : array_like, shape (N,), optional
+        Support acceleration, m/s², positive up.
+    fext : list, optional
+        Per sample, the list of joint-local external forces Pinocchio expects.
+
+    Returns
+    -------
+    tau : ndarray, shape (N, nv)
+        Generalised forces in Pinocchio's convention and q layout.
+    """
+    model = walker.model
+    q = _as_samples("q", q, model.nq)
+    v = _as_samples("v", v, model.nv)
+    a = _as_samples("a", a, model.nv)
+    n = q.shape[0]
+    if v.shape[0] != n or a.shape[0] != n:
+        raise ValueError(f"q, v, a must have the same number of samples, got {n}, "
+                         f"{v.shape[0]}, {a.shape[0]}")
+    a_g = _support(a_g, n)
+    data = model.createData()
+    g0 = -model.gravity.linear[2]
+    gravity = model.gravity.copy()  # model.gravity is a reference into the model
+    out = np.empty((n, model.nv))
+    try:
+        for k in range(n):
+            model.gravity = pin.Motion(gravity_vector(g0, a_g[k]))
+            if fext is None:
+                out[k] = pin.rnea(model, data, q[k], v[k], a[k])
+            else:
+                out[k] = pin.rnea(model, data, q[k], v[k], a[k], fext[k])
+    finally:
+        model.gravity = gravity
+    return out
+
+
+def base_wrench(
+    walker: Walker,
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    a_g: np.ndarray | float | None = None,
+) -> np.ndarray:
+    """External wrench the motion requires, (N, 3): Fx, Fz (N) and My about the base origin (N m).
+
+    With no external force applied, the RNEA's base rows are exactly the
+    generalised force the base joints would need; for ``base_x``, ``base_z``
+    (world axes) and ``base_pitch`` (about the base origin) that is the
+    external force and moment the ground must supply.
+    """
+    tau = rnea(walker, q, v, a, a_g)
+    return tau[:, [walker.q_index[j] for j in BASE_JOINTS]]
+
+
+def wrench_about(wrench: np.ndarray, origin_m: np.ndarray, point_m: np.ndarray) -> np.ndarray:
+    """Move a planar wrench (Fx, Fz, My about ``origin_m``) to be about ``point_m``.
+
+    ``origin_m`` and ``point_m`` are (N, 2) or (2,) world (x, z). With r the
+    vector from the new point to the old one, My' = My + (r × F)_y and
+    (r × F)_y = r_z F_x − r_x F_z.
+    """
+    wrench = np.asarray(wrench, dtype=float)
+    r = np.asarray(origin_m, dtype=float) - np.asarray(point_m, dtype=float)
+    out = wrench.copy()
+    out[..., 2] = wrench[..., 2] + r[..., 1] * wrench[..., 0] - r[..., 0] * wrench[..., 1]
+    return out
+
+
+def foot_fext(
+    walker: Walker,
+    q: np.ndarray,
+    foot_force_n: np.ndarray,
+    foot_point_m: np.ndarray,
+) -> list[list[pin.Force]]:
+    """Joint-local external forces for Pinocchio from world foot forces.
+
+    Parameters
+    ----------
+    q : ndarray, shape (N, nq)
+    foot_force_n : ndarray, shape (N, 2, 2)
+        Per sample and foot (left, right), the world force (Fx, Fz) the ground
+        applies on the foot.
+    foot_point_m : ndarray, shape (N, 2, 2)
+        Per sample and foot, the world (x, z) of the point of application,
+        taken as fixed to the foot.
+    """
+    model = walker.model
+    data = model.createData()
+    out = []
+    for k in range(q.shape[0]):
+        pin.forwardKinematics(model, data, q[k])
+        forces = [pin.Force.Zero() for _ in range(model.njoints)]
+        for i, side in enumerate(SIDES):
+            jid = walker.joint_id[f"ankle_{side}"]
+            fx, fz = foot_force_n[k, i]
+            px, pz = foot_point_m[k, i]
+            linear = np.array([fx, 0.0, fz])
+            angular = np.cross(np.array([px, 0.0, pz]), linear)
+            # fext is expressed in each joint's local frame (NOTES.md).
+            forces[jid] = data.oMi[jid].actInv(pin.Force(linear, angular))
+        out.append(forces)
+    return out
+
+
+def joint_torques(
+    walker: Walker,
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    foot_force_n: np.ndarray,
+    foot_point_m: np.ndarray,
+    a_g: np.ndarray | float | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Joint torques when given ground forces act on the feet.
+
+    Parameters
+    ----------
+    q, v, a : ndarray, shape (N, nq)
+    foot_force_n, foot_point_m : ndarray, shape (N, 2, 2)
+        See :func:`foot_fext`.
+    a_g : array_like, shape (N,), optional
+        Support acceleration, m/s², positive up.
+
+    Returns
+    -------
+    torques : ndarray, shape (N, 6)
+        Joint torques in the order :data:`hsi_pin.walker.JOINTS`, hsi_pin sign.
+    residual : ndarray, shape (N, 3)
+        Base rows left after the foot forces: (Fx, Fz, My about the base
+        origin) that the feet did *not* supply. Zero when the foot forces
+        balance the motion.
+    """
+    q = _as_samples("q", q, walker.model.nq)
+    n = q.shape[0]
+    foot_force_n = np.asarray(foot_force_n, dtype=float).reshape(n, 2, 2)
+    foot_point_m = np.asarray(foot_point_m, dtype=float).reshape(n, 2, 2)
+    tau = rnea(walker, q, v, a, a_g, foot_fext(walker, q, foot_force_n, foot_point_m))
+    torques = np.stack(
+        [tau[:, walker.q_index[j]] * walker.axis_sign[j] for j in JOINTS], axis=1
+    )
+    residual = tau[:, [walker.q_index[j] for j in BASE_JOINTS]]
+    return torques, residual

@@ -1,0 +1,37 @@
+"""The project's exception hierarchy.
+
+Every error that a user can cause (a bad file, key, link or value) is raised
+where the input is first read, as one of these, with the offending file, key,
+link or joint named in the message. They subclass :class:`ValueError` so that
+callers who do not know hsi_pin still catch them as bad input.
+"""
+
+from __future__ import annotations
+
+
+class HsiPinError(ValueError):
+    """Base class of all hsi_pin errors."""
+
+
+class ModelError(HsiPinError):
+    """A walker model (URDF, name map, segment parameters) is malformed."""
+
+
+class ScenarioError(HsiPinError):
+    """A scenario (TOML file or parameter set) has an unknown key or a bad value."""
+
+
+class BridgeError(HsiPinError):
+    """A bridge model or a load history given to it is malformed."""
+
+
+class SolverError(HsiPinError):
+    """An optimisation or a coupled solve did not converge.
+
+    The partial result is attached as ``result`` so that callers can still
+    write what was found.
+    """
+
+    def __init__(self, message: str, result: object | None = None) -> None:
+        super().__init__(message)
+        self.result = result

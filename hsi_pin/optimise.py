@@ -1,0 +1,252 @@
+"""Solving the gait problem: initial guess from Winter's gait and the SLSQP driver.
+
+Why SLSQP: with ~50 variables and ~2 000 one-sided rows it converges in tens
+of iterations with exact gradients, where SciPy's ``trust-constr`` reached
+the same optimum about 40× slower in our feasibility study (``NOTES.md``).
+SLSQP's exit flag alone is not a verdict: it can stop with "Positive
+directional derivative for linesearch" at a point that is feasible and
+stationary to working precision. A run is judged converged when the largest
+constraint violation is within ``feasibility_tolerance`` and either SLSQP
+reports success or the first-order optimality (KKT) residual, computed from
+SLSQP's multipliers, is within ``kkt_tolerance``.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+from scipy.optimize import minimize
+
+from .errors import ScenarioError
+from .gait import GaitBasis
+from .problem import GaitProblem
+from .walker import JOINTS, SIDES
+from .winter import winter_gait
+
+
+@dataclass(frozen=True)
+class SolverSettings:
+    """Optimiser settings.
+
+    Attributes
+    ----------
+    max_iterations : int
+    tolerance : float
+        SLSQP's ``ftol`` on the scaled objective (E_m / (body weight × 0.1 m)).
+    feasibility_tolerance : float
+        Largest accepted constraint violation in the rows' units (m, rad,
+        body weights): 1e-4 is a tenth of a millimetre, or 0.08 N for an
+        80 kg walker.
+    kkt_tolerance : float
+        Largest accepted relative first-order optimality residual
+        ||∇f − Jᵀλ||∞ / max(1, ||∇f||∞).
+    """
+
+    max_iterations: int = 400
+    tolerance: float = 1e-8
+    feasibility_tolerance: float = 1e-4
+    kkt_tolerance: float = 1e-3
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.max_iterations, int) and self.max_iterations >= 1):
+            raise ScenarioError(f"solver.max_iterations = {self.max_iterations!r}; expected a "
+                                "positive integer")
+        for key in ("tolerance", "feasibility_tolerance", "kkt_tolerance"):
+            value = getattr(self, key)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ScenarioError(f"solver.{key} = {value!r}; expected a positive number")
+
+
+@dataclass
+class GaitSolution:
+    """Outcome of one gait optimisation (kept whether or not it converged).
+
+    Attributes
+    ----------
+    coeffs : ndarray
+        Fourier coefficients at the end of the run.
+    converged : bool
+    iterations : int
+    message : str
+        SLSQP's message and how the verdict was reached.
+    wall_time_s : float
+    energy_j : float
+        Exact E_m per gait cycle at ``coeffs``, J.
+    max_violation : float
+        Largest constraint violation (m, rad or body weights).
+    kkt_residual : float
+    violations : dict
+        Largest violation per constraint family.
+    history : list of dict
+        Per iteration: ``iteration``, ``energy_j``, ``max_violation``, ``elapsed_s``.
+    """
+
+    coeffs: np.ndarray
+    converged: bool
+    iterations: int
+    message: str
+    wall_time_s: float
+    energy_j: float
+    max_violation: float
+    kkt_residual: float
+    violations: dict[str, float] = field(default_factory=dict)
+    history: list[dict[str, float]] = field(default_factory=list)
+
+
+Progress = Callable[[str], None]
+
+
+def stderr_progress(line: str) -> None:
+    """Default progress sink: one line on stderr."""
+    print(line, file=sys.stderr, flush=True)
+
+
+def initial_guess(basis: GaitBasis, walker) -> np.ndarray:
+    """Winter's normal gait fitted by the gait's own Fourier basis.
+
+    The left leg follows Winter's hip, knee and ankle angles (time-normalised
+    to this gait's cycle), the HAT is upright and the hip height keeps the
+    lowest sole point of either foot on the ground; the hip moves forward at
+    the mean speed.
+    """
+    data = winter_gait()
+    gait = basis.gait
+    phase = data.phase[:-1]
+    t = phase * gait.cycle_s
+    body = basis.body
+    # hsi_pin joint angles (about +y) from Winter's clinical signs
+    rel = {
+        "hip": -np.radians(data.hip_deg[:-1]),
+        "knee": np.radians(data.knee_deg[:-1]),
+        "ankle": -np.radians(data.ankle_deg[:-1]),
+    }
+    coeffs = np.zeros(basis.size)
+    absolute = {"hat": np.zeros_like(t)}
+    for side in SIDES:
+        shift = 0.0 if side == "l" else 0.5
+        for kind, seg in zip(("hip", "knee", "ankle"), ("thigh", "shank", "foot"), strict=True):
+            joint = body.joints[f"{kind}_{side}"]
+            angle = np.interp(np.mod(phase - shift, 1.0), phase, rel[kind], period=1.0)
+            absolute[f"{seg}_{side}"] = (
+                absolute[joint.parent] + joint.pitch_offset_rad + joint.axis_sign * angle
+            )
+    for name in absolute:
+        sl = basis.layout[name][0]
+        if sl.stop > sl.start:
+            coeffs[sl] = basis.fit(name, t, absolute[name])
+    # hip height: lowest sole point on the ground
+    q, _, _ = basis.evaluate(coeffs, t)
+    model, pdata = walker.model, walker.create_data()
+    lowest = np.empty(t.size)
+    for k in range(t.size):
+        pin.framesForwardKinematics(model, pdata, q[k])
+        lowest[k] = min(
+            pdata.oMf[walker.frame_id[f"{p}_{s}"]].translation[2]
+            for s in SIDES for p in ("heel", "toe")
+        )
+    sl = basis.layout["base_z"][0]
+    coeffs[sl] = basis.fit("base_z", t, -lowest)
+    return coeffs
+
+
+def _kkt_residual(grad: np.ndarray, jac: np.ndarray, multipliers: np.ndarray | None) -> float:
+    if multipliers is None or np.size(multipliers) != jac.shape[0]:
+        return float("nan")
+    lam = np.asarray(multipliers, dtype=float)
+    r = grad - jac.T @ lam
+    return float(np.max(np.abs(r)) / max(1.0, float(np.max(np.abs(grad)))))
+
+
+def optimise_gait(
+    problem: GaitProblem,
+    x0: np.ndarray,
+    settings: SolverSettings | None = None,
+    progress: Progress | None = stderr_progress,
+    stage: str = "gait",
+) -> GaitSolution:
+    """Minimise E_m subject to the gait constraints with SLSQP and exact derivatives.
+
+    Parameters
+    ----------
+    problem : GaitProblem
+    x0 : ndarray
+        Initial coefficients (e.g. :func:`initial_guess` or a previous optimum).
+    settings : SolverSettings, optional
+    progress : callable, optional
+        Receives one line per iteration (``None`` for silence).
+    stage : str
+        Label of the progress lines.
+
+    Returns
+    -------
+    GaitSolution
+        Always returned, converged or not; check ``converged``.
+    """
+    settings = settings or SolverSettings()
+    start = time.perf_counter()
+    history: list[dict[str, float]] = []
+
+    def callback(xk: np.ndarray) -> None:
+        entry = {
+            "iteration": len(history) + 1,
+            "energy_j": problem.energy_per_cycle_j(xk),
+            "max_violation": problem.max_violation(xk),
+            "elapsed_s": time.perf_counter() - start,
+        }
+        history.append(entry)
+        if progress is not None:
+            progress(f"[{stage}] iter {entry['iteration']:4d}  E_m {entry['energy_j']:9.2f} J  "
+                     f"max violation {entry['max_violation']:.2e}  "
+                     f"elapsed {entry['elapsed_s']:6.1f} s")
+
+    res = minimize(
+        problem.objective,
+        np.asarray(x0, dtype=float),
+        jac=problem.objective_gradient,
+        method="SLSQP",
+        constraints=[{"type": "ineq", "fun": problem.constraint_values,
+                      "jac": problem.constraint_jacobian}],
+        callback=callback,
+        options={"maxiter": settings.max_iterations, "ftol": settings.tolerance},
+    )
+    x = np.asarray(res.x, dtype=float)
+    violation = problem.max_violation(x)
+    kkt = _kkt_residual(problem.objective_gradient(x), problem.constraint_jacobian(x),
+                        getattr(res, "multipliers", None))
+    feasible = violation <= settings.feasibility_tolerance
+    stationary = bool(res.success) or (np.isfinite(kkt) and kkt <= settings.kkt_tolerance)
+    converged = feasible and stationary
+    verdict = (
+        f"SLSQP: {res.message} (status {res.status}); max violation {violation:.2e} "
+        f"(tolerance {settings.feasibility_tolerance:.0e}); KKT residual {kkt:.2e} "
+        f"(tolerance {settings.kkt_tolerance:.0e})"
+    )
+    if not converged:
+        hints = []
+        if not feasible:
+            hints.append("the constraints could not be met: try a smaller double-support "
+                         "fraction, a wider contact band or a lower speed")
+        if not stationary:
+            hints.append("not stationary: try more iterations (solver.max_iterations)")
+        verdict += "; not converged: " + "; ".join(hints)
+    return GaitSolution(
+        coeffs=x,
+        converged=bool(converged),
+        iterations=int(res.nit),
+        message=verdict,
+        wall_time_s=time.perf_counter() - start,
+        energy_j=problem.energy_per_cycle_j(x),
+        max_violation=violation,
+        kkt_residual=kkt,
+        violations=problem.violations_by_block(x),
+        history=history,
+    )
+
+
+__all__ = ["JOINTS", "GaitSolution", "SolverSettings", "initial_guess", "optimise_gait"]

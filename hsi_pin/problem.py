@@ -1,0 +1,506 @@
+"""The gait optimisation problem: energy cost and constraint rows with exact Jacobians.
+
+Formulation
+-----------
+Variables: the Fourier coefficients c of :class:`hsi_pin.gait.GaitBasis`.
+On a time grid t_k (``grid_points`` per cycle over ``cycles`` cycles) the
+kinematics q, v, a are affine in c. At each t_k:
+
+1. Pinocchio's RNEA (gravity shifted by the support acceleration a_g) gives
+   the generalised forces of the free motion; its base rows are the external
+   wrench (Fx, Fz, M_h about the base origin h) the ground must supply.
+2. The wrench is split between the feet (:mod:`hsi_pin.contact`): foot i
+   carries s_i Fz and s^x_i Fx. Its moment share is referred to its own
+   contact reference point r_i (heel, toe, or the heel–toe midpoint when the
+   foot is flat): with M_O the moment about the world origin,
+   G = −M_O − Fz Σ s_i r_i is the part not explained by putting each share at
+   its r_i, and foot i's centre of pressure is c_i = r_i + G/Fz
+   (so that c_i F_iz = s_i (r_i Fz + G) and Σ_i c_i F_iz = −M_O exactly).
+3. Joint torques: τ_j = τ_j^free − (moment about joint j of the forces on the
+   feet distal to it). The base residual left is zero by construction.
+4. E_m = ∫ Σ_j |τ_j ω_j| dt (paper eq. 2) over the cycles, per cycle; the
+   optimiser sees Σ sqrt((τ_j ω_j)² + ε²) Δt, the exact value is reported.
+
+Constraint rows (all written as g(c) ≥ 0 and scaled to metres, radians or
+body weights): joint ranges; sole points above ground; in contact, the
+contact point within ``contact_band`` of the ground and not sliding by more
+than ``contact_band`` from where it landed; swing clearance at mid swing;
+Fz ≥ 0; friction |F_ix| ≤ μ F_iz; each centre of pressure within its
+contact patch. Stride length x_ankle(T) − x_ankle(0) = V T and periodicity
+hold by construction of the basis (tested).
+
+Derivatives are exact: Pinocchio's ``computeRNEADerivatives`` and frame
+Jacobians per sample, carried through the algebra above by forward-mode
+differentiation over the 3·nq sample inputs (:class:`Jet`), then through the
+affine Fourier maps.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+import pinocchio as pin
+
+from .anthropometry import GRAVITY_M_S2
+from .contact import contact_points, foot_schedule
+from .dynamics import gravity_vector
+from .errors import ScenarioError
+from .gait import GaitBasis, GaitParameters
+from .walker import BASE_JOINTS, JOINTS, SIDES, Walker, planar_body
+
+POINT_NAMES = ("heel", "toe")
+JOINT_KINDS = ("hip", "knee", "ankle")
+
+
+@dataclass(frozen=True)
+class ProblemSettings:
+    """Numerical model parameters of the gait problem (they change the optimum: report them).
+
+    Attributes
+    ----------
+    grid_points : int
+        Grid points per gait cycle (even, so that the half-cycle shift of the
+        symmetric gait maps the grid onto itself).
+    contact_band_m : float
+        Allowed height of a contact point above the ground and its allowed
+        slip while in contact (a Fourier series cannot be exactly constant
+        over a stance).
+    cop_margin_m : float
+        Half-size of the heel and forefoot contact patches around the heel and
+        toe points (see :mod:`hsi_pin.contact`).
+    swing_clearance_m : float
+        Minimum height of heel and toe in the middle half of the swing.
+    power_smoothing_w : float
+        ε of the smooth |p| ≈ sqrt(p² + ε²) the optimiser sees, W.
+    joint_limits_rad : dict, optional
+        ``{"hip": (lo, hi), ...}`` in hsi_pin's joint angles; default: the
+        walker URDF's limits.
+    """
+
+    grid_points: int = 100
+    contact_band_m: float = 0.005
+    cop_margin_m: float = 0.03
+    swing_clearance_m: float = 0.01
+    power_smoothing_w: float = 1.0
+    joint_limits_rad: dict[str, tuple[float, float]] | None = None
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.grid_points, int) and self.grid_points >= 20
+                and self.grid_points % 2 == 0):
+            raise ScenarioError(f"solver.grid_points = {self.grid_points!r}; expected an even "
+                                "integer >= 20")
+        for key in ("contact_band_m", "cop_margin_m", "swing_clearance_m", "power_smoothing_w"):
+            value = getattr(self, key)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+                raise ScenarioError(f"solver.{key} = {value!r}; expected a non-negative number")
+
+
+class Jet:
+    """Values over N samples with their derivatives wrt the per-sample inputs.
+
+    ``val`` has shape (N,), ``jac`` (N, m). Only the operations the gait
+    algebra needs are defined; constants are (N,) arrays or scalars.
+    """
+
+    __slots__ = ("jac", "val")
+
+    def __init__(self, val: np.ndarray, jac: np.ndarray) -> None:
+        self.val = val
+        self.jac = jac
+
+    def __add__(self, other: Jet | np.ndarray | float) -> Jet:
+        if isinstance(other, Jet):
+            return Jet(self.val + other.val, self.jac + other.jac)
+        return Jet(self.val + other, self.jac)
+
+    __radd__ = __add__
+
+    def __neg__(self) -> Jet:
+        return Jet(-self.val, -self.jac)
+
+    def __sub__(self, other: Jet | np.ndarray | float) -> Jet:
+        return self + (-other)
+
+    def __rsub__(self, other: np.ndarray | float) -> Jet:
+        return (-self) + other
+
+    def __mul__(self, other: Jet | np.ndarray | float) -> Jet:
+        if isinstance(other, Jet):
+            return Jet(
+                self.val * other.val,
+                self.jac * other.val[:, None] + other.jac * self.val[:, None],
+            )
+        other = np.asarray(other, dtype=float)
+        return Jet(self.val * other, self.jac * (other[:, None] if other.ndim else other))
+
+    __rmul__ = __mul__
+
+    def smooth_abs(self, eps: float) -> Jet:
+        """sqrt(x² + ε²) and its derivative."""
+        r = np.sqrt(self.val**2 + eps**2)
+        return Jet(r, self.jac * (self.val / r)[:, None])
+
+
+@dataclass
+class Evaluation:
+    """Everything computed at one coefficient vector (per grid sample).
+
+    Attributes hold :class:`Jet` quantities (derivatives wrt the per-sample
+    inputs) and plain arrays; see :meth:`GaitProblem.evaluate`.
+    """
+
+    coeffs: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    wrench: list[Jet]  # Fx, Fz, M about base origin
+    points: dict[str, list[Jet]]  # "heel_l" -> [x, z]
+    joints_pos: dict[str, list[Jet]]  # "knee_l" -> [x, z]
+    torques: dict[str, Jet]  # canonical joint -> torque (hsi sign)
+    omega: dict[str, Jet]
+    power: dict[str, Jet]
+    foot_fx: dict[str, Jet]
+    foot_fz: dict[str, Jet]
+    cop_moment: dict[str, Jet]  # c_i * F_iz
+    g_offset: Jet  # G
+    ref: dict[str, Jet]
+    lo: dict[str, Jet]
+    hi: dict[str, Jet]
+    extra: dict[str, object] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class ConstraintBlock:
+    """A named group of constraint rows, for diagnostics."""
+
+    name: str
+    rows: slice
+
+
+class GaitProblem:
+    """Cost and constraints of the gait on a (possibly moving) support.
+
+    Parameters
+    ----------
+    walker : Walker
+    gait : GaitParameters
+    settings : ProblemSettings
+    cycles : int
+        Number of gait cycles on the grid (1 on rigid ground; the crossing on
+        a bridge). The gait is the same periodic one in every cycle.
+    support_acceleration_m_s2 : ndarray, shape (cycles * grid_points,), optional
+        a_g at each grid time (positive up).
+    """
+
+    def __init__(
+        self,
+        walker: Walker,
+        gait: GaitParameters,
+        settings: ProblemSettings | None = None,
+        cycles: int = 1,
+        support_acceleration_m_s2: np.ndarray | None = None,
+    ) -> None:
+        self.walker = walker
+        self.gait = gait
+        self.settings = settings or ProblemSettings()
+        self.cycles = int(cycles)
+        self.body = planar_body(walker)
+        self.basis = GaitBasis(gait, self.body)
+        n = self.settings.grid_points * self.cycles
+        self.dt_s = gait.cycle_s / self.settings.grid_points
+        self.t_s = np.arange(n) * self.dt_s
+        if support_acceleration_m_s2 is None:
+            self.a_g = np.zeros(n)
+        else:
+            self.a_g = np.asarray(support_acceleration_m_s2, dtype=float).reshape(n)
+        self.weight_n = walker.total_mass_kg * GRAVITY_M_S2
+        self.schedules = {side: foot_schedule(gait, self.t_s, side) for side in SIDES}
+        maps, self.offsets = self.basis.kinematics_maps(self.t_s)
+        # (N, 3 nq, nc): d(q, v, a)_k / dc
+        self.dx_dc = np.concatenate([maps[0], maps[1], maps[2]], axis=1)
+        self._maps = maps
+        self._data = walker.model.createData()
+        limits = self.settings.joint_limits_rad
+        if limits is None:
+            model = walker.model
+            limits = {}
+            for kind in JOINT_KINDS:
+                idx = walker.q_index[f"{kind}_l"]
+                lo, hi = model.lowerPositionLimit[idx], model.upperPositionLimit[idx]
+                sign = walker.axis_sign[f"{kind}_l"]
+                limits[kind] = tuple(sorted((sign * lo, sign * hi)))
+        self.joint_limits_rad = limits
+        self._cache: tuple[bytes, Evaluation] | None = None
+        self._rows_cache: tuple[bytes, tuple[np.ndarray, np.ndarray]] | None = None
+
+    # ------------------------------------------------------------------
+    @cached_property
+    def constrained_sides(self) -> tuple[str, ...]:
+        """Feet whose rows are imposed: the left only when symmetry makes the right redundant."""
+        if self.gait.symmetric and self.cycles == 1 and not np.any(self.a_g):
+            return ("l",)
+        return SIDES
+
+    def evaluate(self, coeffs: np.ndarray) -> Evaluation:
+        """All per-sample quantities and their per-sample derivatives at ``coeffs``."""
+        coeffs = np.asarray(coeffs, dtype=float)
+        key = coeffs.tobytes()
+        if self._cache is not None and self._cache[0] == key:
+            return self._cache[1]
+        walker, model, data = self.walker, self.walker.model, self._data
+        q = self._maps[0] @ coeffs + self.offsets[0]
+        v = self._maps[1] @ coeffs + self.offsets[1]
+        a = self._maps[2] @ coeffs + self.offsets[2]
+        n, nq = q.shape
+        m = 3 * nq
+        tau = np.empty((n, nq))
+        dtau = np.empty((n, nq, m))
+        point_fids = {f"{p}_{s}": walker.frame_id[f"{p}_{s}"] for s in SIDES for p in POINT_NAMES}
+        joint_ids = {j: walker.joint_id[j] for j in JOINTS}
+        pos = {name: np.empty((n, 2)) for name in (*point_fids, *joint_ids)}
+        dpos = {name: np.zeros((n, 2, m)) for name in pos}
+        g0 = GRAVITY_M_S2
+        saved = model.gravity
+        lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        try:
+            for k in range(n):
+                model.gravity = pin.Motion(gravity_vector(g0, self.a_g[k]))
+                pin.computeRNEADerivatives(model, data, q[k], v[k], a[k])
+                tau[k] = data.tau
+                dtau[k, :, :nq] = data.dtau_dq
+                dtau[k, :, nq : 2 * nq] = data.dtau_dv
+                mass = np.triu(data.M)
+                dtau[k, :, 2 * nq :] = mass + mass.T - np.diag(np.diag(mass))
+                pin.computeJointJacobians(model, data, q[k])
+                pin.updateFramePlacements(model, data)
+                for name, fid in point_fids.items():
+                    pos[name][k] = data.oMf[fid].translation[[0, 2]]
+                    dpos[name][k, :, :nq] = pin.getFrameJacobian(model, data, fid, lwa)[[0, 2]]
+                for name, jid in joint_ids.items():
+                    pos[name][k] = data.oMi[jid].translation[[0, 2]]
+                    dpos[name][k, :, :nq] = pin.getJointJacobian(model, data, jid, lwa)[[0, 2]]
+        finally:
+            model.gravity = saved
+
+        qi = walker.q_index
+        wrench = [Jet(tau[:, qi[b]], dtau[:, qi[b]]) for b in BASE_JOINTS]
+        fx, fz, m_h = wrench
+        eye = np.zeros((n, m))
+        hx = Jet(q[:, qi["base_x"]], eye.copy())
+        hx.jac[:, qi["base_x"]] = 1.0
+        hz = Jet(q[:, qi["base_z"]], eye.copy())
+        hz.jac[:, qi["base_z"]] = 1.0
+        # moment about the world origin: M_O = M_h + (h × F)_y = M_h + h_z Fx − h_x Fz
+        m_o = m_h + hz * fx - hx * fz
+        points = {name: [Jet(pos[name][:, i], dpos[name][:, i]) for i in range(2)]
+                  for name in point_fids}
+        joints_pos = {name: [Jet(pos[name][:, i], dpos[name][:, i]) for i in range(2)]
+                      for name in joint_ids}
+        ref, lo, hi = {}, {}, {}
+        margin = self.settings.cop_margin_m
+        for side in SIDES:
+            back, front = contact_points(self.schedules[side])
+            xb = _select(back, {p: points[f"{p}_{side}"][0] for p in POINT_NAMES})
+            xf = _select(front, {p: points[f"{p}_{side}"][0] for p in POINT_NAMES})
+            ref[side] = 0.5 * (xb + xf)
+            lo[side] = xb - margin
+            hi[side] = xf + margin
+        share = {s: self.schedules[s].vertical_share for s in SIDES}
+        share_x = {s: self.schedules[s].foreaft_share for s in SIDES}
+        weighted_ref = ref["l"] * share["l"] + ref["r"] * share["r"]
+        g_off = -m_o - fz * weighted_ref
+        foot_fx = {s: fx * share_x[s] for s in SIDES}
+        foot_fz = {s: fz * share[s] for s in SIDES}
+        cop_moment = {s: (ref[s] * fz + g_off) * share[s] for s in SIDES}
+        torques, omega, power = {}, {}, {}
+        for jname in JOINTS:
+            side = jname[-1]
+            sign = walker.axis_sign[jname]
+            jx, jz = joints_pos[jname]
+            free = Jet(sign * tau[:, qi[jname]], sign * dtau[:, qi[jname]])
+            # moment about the joint of the foot force (F_x, F_z) at (c, 0):
+            # (r × F)_y = r_z F_x − r_x F_z with r = (c − p_x, −p_z)
+            ext = -(jz * foot_fx[side]) + jx * foot_fz[side] - cop_moment[side]
+            torques[jname] = free - ext
+            w = np.zeros((n, m))
+            w[:, nq + qi[jname]] = sign
+            omega[jname] = Jet(sign * v[:, qi[jname]], w)
+            power[jname] = torques[jname] * omega[jname]
+        ev = Evaluation(coeffs.copy(), q, v, a, wrench, points, joints_pos, torques, omega,
+                        power, foot_fx, foot_fz, cop_moment, g_off, ref, lo, hi)
+        self._cache = (key, ev)
+        return ev
+
+    def _to_coeffs(self, jac: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
+        """Chain per-sample derivatives (N, m) through the Fourier maps → (N or len(rows), nc)."""
+        if rows is None:
+            return np.einsum("km,kmc->kc", jac, self.dx_dc)
+        return np.einsum("km,kmc->kc", jac[rows], self.dx_dc[rows])
+
+    # ------------------------------------------------------------------
+    @property
+    def cost_scale(self) -> float:
+        """Objective = E_m / cost_scale (J per cycle over body weight × 0.1 m)."""
+        return self.weight_n * 0.1
+
+    def energy_per_cycle_j(self, coeffs: np.ndarray, smooth: bool = False) -> float:
+        """E_m per gait cycle, J: exact |τω| unless ``smooth``."""
+        ev = self.evaluate(coeffs)
+        eps = self.settings.power_smoothing_w
+        total = sum(
+            (p.smooth_abs(eps).val if smooth else np.abs(p.val)).sum() for p in ev.power.values()
+        )
+        return float(total * self.dt_s / self.cycles)
+
+    def objective(self, coeffs: np.ndarray) -> float:
+        """Smoothed E_m per cycle over :attr:`cost_scale`."""
+        return self.energy_per_cycle_j(coeffs, smooth=True) / self.cost_scale
+
+    def objective_gradient(self, coeffs: np.ndarray) -> np.ndarray:
+        """Exact gradient of :meth:`objective`."""
+        ev = self.evaluate(coeffs)
+        eps = self.settings.power_smoothing_w
+        jac = sum(p.smooth_abs(eps).jac for p in ev.power.values())
+        grad = self._to_coeffs(jac).sum(axis=0)
+        return grad * self.dt_s / self.cycles / self.cost_scale
+
+    # ------------------------------------------------------------------
+    def constraint_rows(self, coeffs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """All inequality rows g(c) ≥ 0 and their Jacobian (rows × nc)."""
+        coeffs = np.asarray(coeffs, dtype=float)
+        key = coeffs.tobytes()
+        if self._rows_cache is not None and self._rows_cache[0] == key:
+            return self._rows_cache[1]
+        values, jacs, blocks = [], [], []
+        start = 0
+        for name, jet, mask in self._constraint_terms(self.evaluate(coeffs)):
+            rows = np.flatnonzero(mask)
+            if rows.size == 0:
+                continue
+            if isinstance(jet, _Slip):
+                # the anchor sample has its own Fourier maps: chain each side separately
+                anchor = jet.anchor[rows]
+                values.append(jet.sign * (jet.x.val[rows] - jet.x.val[anchor]) + jet.offset[rows])
+                jacs.append(jet.sign * (self._to_coeffs(jet.x.jac, rows)
+                                        - self._to_coeffs(jet.x.jac, anchor)))
+            else:
+                values.append(jet.val[rows])
+                jacs.append(self._to_coeffs(jet.jac, rows))
+            blocks.append(ConstraintBlock(name, slice(start, start + rows.size)))
+            start += rows.size
+        out = (np.concatenate(values), np.vstack(jacs))
+        self.blocks = blocks
+        self._rows_cache = (key, out)
+        return out
+
+    def _constraint_terms(self, ev: Evaluation):
+        """(name, Jet, mask of samples) for each family of rows, all scaled to be ≥ 0."""
+        s = self.settings
+        n = self.t_s.size
+        every = np.ones(n, dtype=bool)
+        walker = self.walker
+        nq = walker.nq
+        for side in self.constrained_sides:
+            for kind in JOINT_KINDS:
+                jname = f"{kind}_{side}"
+                lo, hi = self.joint_limits_rad[kind]
+                idx = walker.q_index[jname]
+                jac = np.zeros((n, 3 * nq))
+                jac[:, idx] = walker.axis_sign[jname]
+                angle = Jet(walker.axis_sign[jname] * ev.q[:, idx], jac)
+                yield f"{jname} above lower limit", angle - lo, every
+                yield f"{jname} below upper limit", hi - angle, every
+        bw = 1.0 / self.weight_n
+        mu = self.gait.friction_coefficient
+        yield "vertical GRF non-negative", ev.wrench[1] * bw, every
+        for side in self.constrained_sides:
+            sch = self.schedules[side]
+            for point, in_contact in (("heel", sch.heel_contact), ("toe", sch.toe_contact)):
+                x, z = ev.points[f"{point}_{side}"]
+                yield f"{point}_{side} above ground", z, every
+                yield f"{point}_{side} within contact band", s.contact_band_m - z, in_contact
+                yield f"{point}_{side} swing clearance", z - s.swing_clearance_m, sch.mid_swing
+                anchor, shift = self._anchor(sch.stance_index, in_contact)
+                yield (f"{point}_{side} no forward slip",
+                       _Slip(x, anchor, -1.0, s.contact_band_m + shift), in_contact)
+                yield (f"{point}_{side} no backward slip",
+                       _Slip(x, anchor, 1.0, s.contact_band_m - shift), in_contact)
+            loaded = sch.vertical_share > 0
+            inv_share = np.where(loaded, 1.0 / np.where(loaded, sch.vertical_share, 1.0), 0.0)
+            fz_i, fx_i = ev.foot_fz[side], ev.foot_fx[side]
+            yield f"friction {side} forward", (fz_i * mu - fx_i) * (bw * inv_share), loaded
+            yield f"friction {side} backward", (fz_i * mu + fx_i) * (bw * inv_share), loaded
+            fz = ev.wrench[1]
+            # c_i − lo_i ≥ 0 and hi_i − c_i ≥ 0, multiplied by Fz (no division)
+            yield (f"CoP {side} behind front of patch",
+                   ((ev.hi[side] - ev.ref[side]) * fz - ev.g_offset) * bw, loaded)
+            yield (f"CoP {side} ahead of back of patch",
+                   ((ev.ref[side] - ev.lo[side]) * fz + ev.g_offset) * bw, loaded)
+
+    def _anchor(self, stance_index: np.ndarray, in_contact: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+        """For each sample, the first contact sample of its stance, and a position shift.
+
+        On a single periodic cycle a stance that began in the previous cycle
+        (stance index −1) is the one that begins later in this cycle, one
+        stride further back: its anchor is that sample with shift −stride.
+        """
+        index = stance_index.copy()
+        shift = np.zeros(index.size)
+        if self.cycles == 1:
+            wrapped = index < 0
+            index[wrapped] += 1
+            shift[wrapped] = -self.gait.stride_m
+        anchor = np.arange(index.size)
+        first: dict[int, int] = {}
+        contact = np.flatnonzero(in_contact)
+        # the landing node is the first in time of the stance, wrapped part last
+        order = contact[np.argsort(shift[contact] < 0, kind="stable")]
+        for k in order:
+            first.setdefault(int(index[k]), int(k))
+        for k in contact:
+            anchor[k] = first[int(index[k])]
+        return anchor, shift
+
+    def constraint_values(self, coeffs: np.ndarray) -> np.ndarray:
+        """g(c) (rows ≥ 0 when satisfied)."""
+        return self.constraint_rows(coeffs)[0]
+
+    def constraint_jacobian(self, coeffs: np.ndarray) -> np.ndarray:
+        """dg/dc."""
+        return self.constraint_rows(coeffs)[1]
+
+    def max_violation(self, coeffs: np.ndarray) -> float:
+        """Largest violation max(0, −g) over all rows (scaled units: m, rad, body weights)."""
+        g = self.constraint_values(coeffs)
+        return float(max(0.0, -g.min()))
+
+    def violations_by_block(self, coeffs: np.ndarray) -> dict[str, float]:
+        """Largest violation per constraint family."""
+        g = self.constraint_values(coeffs)
+        return {b.name: float(max(0.0, -g[b.rows].min())) for b in self.blocks}
+
+
+def _select(which: np.ndarray, options: dict[str, Jet]) -> Jet:
+    """Pick per sample the Jet named in ``which``."""
+    first = next(iter(options.values()))
+    val = np.zeros_like(first.val)
+    jac = np.zeros_like(first.jac)
+    for name, jet in options.items():
+        mask = which == name
+        val[mask] = jet.val[mask]
+        jac[mask] = jet.jac[mask]
+    return Jet(val, jac)
+
+
+@dataclass(frozen=True)
+class _Slip:
+    """Rows sign·(x_k − x_anchor(k)) + offset_k: a slip measured from the landing sample."""
+
+    x: Jet
+    anchor: np.ndarray
+    sign: float
+    offset: np.ndarray
