@@ -310,7 +310,8 @@ class ModalBeam:
 
 
 def _as_grid_array(name: str, value: ArrayLike, n_t: int) -> FloatArray:
-    arr = np.asarray(value, dtype=float)
+    # a private copy: the stored arrays are made read-only, the caller's must not be
+    arr = np.array(value, dtype=float)
     if arr.ndim == 1:
         arr = arr[:, None]
     if arr.ndim != 2 or arr.shape[0] != n_t:
@@ -360,7 +361,7 @@ class MovingLoads:
     mass_shares: FloatArray | None = None
 
     def __post_init__(self) -> None:
-        t = np.asarray(self.t_s, dtype=float)
+        t = np.array(self.t_s, dtype=float)
         if t.ndim != 1 or t.size < 2:
             raise BridgeError(
                 f"t_s must be a 1-D array of at least 2 times, got shape {np.shape(self.t_s)}"
@@ -986,18 +987,19 @@ def energy_balance(beam: ModalBeam, loads: MovingLoads, response: BeamResponse) 
     energy = 0.5 * np.sum(m_diag * v**2 + beam.modal_stiffnesses_n_m * y**2, axis=1)
 
     # the loads stop at their last sample: integrate the loaded and free phases
-    # separately so that the jump at t_N is not smeared over the next interval
-    def integral(power: FloatArray) -> float:
+    # separately so that the jump at t_N is not smeared over the next interval;
+    # in the free phase only the damping power is nonzero, continuous at t_N
+    def integral(power: FloatArray, free_start: float) -> float:
         total = np.trapezoid(power[:n_t], t[:n_t])
         if t.size > n_t:
             tail = power[n_t - 1 :].copy()
-            tail[0] = power_damping[n_t - 1] if power is power_damping else 0.0
+            tail[0] = free_start
             total += np.trapezoid(tail, t[n_t - 1 :])
         return float(total)
 
     return EnergyBalance(
-        work_loads_j=integral(power_loads),
-        work_carried_mass_j=integral(power_mass),
+        work_loads_j=integral(power_loads, 0.0),
+        work_carried_mass_j=integral(power_mass, 0.0),
         modal_energy_change_j=float(energy[-1] - energy[0]),
-        damping_dissipation_j=integral(power_damping),
+        damping_dissipation_j=integral(power_damping, float(power_damping[n_t - 1])),
     )

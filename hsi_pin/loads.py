@@ -502,11 +502,37 @@ def solve_smd_crossing(
         force = weight + smd.walking_force_down_n(tt) - spring
         return x, phi, spring, force
 
+    # The right-hand side is called ~10⁵ times: the same equations as ``contact``
+    # for one scalar time, with the walking force's harmonics precomputed.
+    wavenumbers = np.pi / beam.length_m * np.arange(1, n + 1)
+    span = beam.length_m
+    walk = smd.walking_force
+    if walk is None:
+        walk_amp = walk_omega = walk_phase = np.zeros(0)
+    else:
+        walk_amp = walk.weight_n * np.asarray(walk.dlfs)
+        walk_omega = 2.0 * np.pi * walk.pacing_frequency_hz * np.arange(1, len(walk.dlfs) + 1)
+        walk_phase = np.asarray(walk.phases_rad)
+    out = np.empty(2 * n + 2)
+
     def rhs(tt: float, state: FloatArray) -> FloatArray:
         y, ydot, z, zd = state[:n], state[n : 2 * n], state[2 * n], state[2 * n + 1]
-        _, phi, spring, force = contact(np.asarray(tt), y, ydot, z, zd)
-        yddot = (-phi * force - c_d * ydot - k_d * y) / m_d
-        return np.concatenate([ydot, yddot, [zd, -spring / m_h]])
+        x = x0 + v_walk * tt
+        if 0.0 <= x <= span:
+            arg = wavenumbers * x
+            phi = np.sin(arg)
+            w = phi @ y
+            wdot = phi @ ydot + v_walk * ((wavenumbers * np.cos(arg)) @ y)
+        else:
+            phi = np.zeros(n)
+            w = wdot = 0.0
+        spring = k_h * (z - w) + c_h * (zd - wdot)
+        force = weight + walk_amp @ np.sin(walk_omega * tt - walk_phase) - spring
+        out[:n] = ydot
+        out[n : 2 * n] = (-phi * force - c_d * ydot - k_d * y) / m_d
+        out[2 * n] = zd
+        out[2 * n + 1] = -spring / m_h
+        return out.copy()
 
     sol = solve_ivp(
         rhs,

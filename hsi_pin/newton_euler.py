@@ -144,6 +144,8 @@ class PlanarKinematics:
         ``heel_l``, ``toe_l``, ``heel_r``, ``toe_r`` → the sole point.
     cos, sin : dict
         Link name → cos and sin of the absolute angle (kept for reuse).
+    joint_child : dict
+        Leg joint name → the link it moves (whose origin is the joint centre).
     """
 
     angle: dict[str, np.ndarray]
@@ -363,7 +365,13 @@ def _foot_external(
     return {f"foot_{side}": [(force[:, i], point[:, i])] for i, side in enumerate(SIDES)}
 
 
-def _prepare(body, q, v, a, a_g):
+def _prepare(
+    body: PlanarBody,
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    a_g: np.ndarray | float | None,
+) -> tuple[PlanarKinematics, np.ndarray, int]:
     nq = len(body.q_index)
     q = _as_samples("q", q, nq)
     v = _as_samples("v", v, nq)

@@ -193,6 +193,18 @@ class GaitProblem:
         a bridge). The gait is the same periodic one in every cycle.
     support_acceleration_m_s2 : ndarray, shape (cycles * grid_points,), optional
         a_g at each grid time (positive up).
+    costed_cycles : int, optional
+        E_m is the mean over the first ``costed_cycles`` cycles (default: all),
+        e.g. the cycles on the span when later ones only let the last foot
+        leave it.
+
+    Notes
+    -----
+    The kinematic rows (joint ranges, contact, clearance) are the same in
+    every cycle of a periodic gait and are imposed on the first cycle only;
+    the kinetic rows (GRF, friction, centre of pressure) depend on a_g and
+    are imposed in every cycle, for both feet unless symmetry makes the
+    right foot's rows copies of the left's.
     """
 
     def __init__(
@@ -202,6 +214,7 @@ class GaitProblem:
         settings: ProblemSettings | None = None,
         cycles: int = 1,
         support_acceleration_m_s2: np.ndarray | None = None,
+        costed_cycles: int | None = None,
     ) -> None:
         self.walker = walker
         self.gait = gait
@@ -216,6 +229,11 @@ class GaitProblem:
             self.a_g = np.zeros(n)
         else:
             self.a_g = np.asarray(support_acceleration_m_s2, dtype=float).reshape(n)
+        self.costed_cycles = self.cycles if costed_cycles is None else int(costed_cycles)
+        if not 1 <= self.costed_cycles <= self.cycles:
+            raise ValueError(f"costed_cycles must be in 1..{self.cycles}, got {costed_cycles}")
+        self.cost_weights = (self.t_s < self.costed_cycles * gait.cycle_s - 1e-12).astype(float)
+        self.first_cycle = self.t_s < gait.cycle_s - 1e-12
         self.weight_n = walker.total_mass_kg * GRAVITY_M_S2
         self.schedules = {side: foot_schedule(gait, self.t_s, side) for side in SIDES}
         maps, self.offsets = self.basis.kinematics_maps(self.t_s)
@@ -238,8 +256,14 @@ class GaitProblem:
 
     # ------------------------------------------------------------------
     @cached_property
-    def constrained_sides(self) -> tuple[str, ...]:
-        """Feet whose rows are imposed: the left only when symmetry makes the right redundant."""
+    def kinematic_sides(self) -> tuple[str, ...]:
+        """Feet whose kinematic rows are imposed: the left only in a symmetric gait."""
+        return ("l",) if self.gait.symmetric else SIDES
+
+    @cached_property
+    def kinetic_sides(self) -> tuple[str, ...]:
+        """Feet whose kinetic rows are imposed: the left only when symmetry makes the
+        whole-body wrench half-periodic (symmetric gait on a still support)."""
         if self.gait.symmetric and self.cycles == 1 and not np.any(self.a_g):
             return ("l",)
         return SIDES
@@ -263,7 +287,7 @@ class GaitProblem:
         pos = {name: np.empty((n, 2)) for name in (*point_fids, *joint_ids)}
         dpos = {name: np.zeros((n, 2, m)) for name in pos}
         g0 = GRAVITY_M_S2
-        saved = model.gravity
+        saved = model.gravity.copy()
         lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
         try:
             for k in range(n):
@@ -351,9 +375,16 @@ class GaitProblem:
         ev = self.evaluate(coeffs)
         eps = self.settings.power_smoothing_w
         total = sum(
-            (p.smooth_abs(eps).val if smooth else np.abs(p.val)).sum() for p in ev.power.values()
+            (p.smooth_abs(eps).val if smooth else np.abs(p.val)) @ self.cost_weights
+            for p in ev.power.values()
         )
-        return float(total * self.dt_s / self.cycles)
+        return float(total * self.dt_s / self.costed_cycles)
+
+    def energy_by_cycle_j(self, coeffs: np.ndarray) -> np.ndarray:
+        """Exact E_m of each cycle on the grid, J, shape (cycles,)."""
+        ev = self.evaluate(coeffs)
+        total = sum(np.abs(p.val) for p in ev.power.values())
+        return total.reshape(self.cycles, -1).sum(axis=1) * self.dt_s
 
     def objective(self, coeffs: np.ndarray) -> float:
         """Smoothed E_m per cycle over :attr:`cost_scale`."""
@@ -364,8 +395,8 @@ class GaitProblem:
         ev = self.evaluate(coeffs)
         eps = self.settings.power_smoothing_w
         jac = sum(p.smooth_abs(eps).jac for p in ev.power.values())
-        grad = self._to_coeffs(jac).sum(axis=0)
-        return grad * self.dt_s / self.cycles / self.cost_scale
+        grad = self.cost_weights @ self._to_coeffs(jac)
+        return grad * self.dt_s / self.costed_cycles / self.cost_scale
 
     # ------------------------------------------------------------------
     def constraint_rows(self, coeffs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -401,9 +432,10 @@ class GaitProblem:
         s = self.settings
         n = self.t_s.size
         every = np.ones(n, dtype=bool)
+        first = self.first_cycle
         walker = self.walker
         nq = walker.nq
-        for side in self.constrained_sides:
+        for side in self.kinematic_sides:
             for kind in JOINT_KINDS:
                 jname = f"{kind}_{side}"
                 lo, hi = self.joint_limits_rad[kind]
@@ -411,23 +443,27 @@ class GaitProblem:
                 jac = np.zeros((n, 3 * nq))
                 jac[:, idx] = walker.axis_sign[jname]
                 angle = Jet(walker.axis_sign[jname] * ev.q[:, idx], jac)
-                yield f"{jname} above lower limit", angle - lo, every
-                yield f"{jname} below upper limit", hi - angle, every
+                yield f"{jname} above lower limit", angle - lo, first
+                yield f"{jname} below upper limit", hi - angle, first
         bw = 1.0 / self.weight_n
         mu = self.gait.friction_coefficient
         yield "vertical GRF non-negative", ev.wrench[1] * bw, every
-        for side in self.constrained_sides:
+        for side in self.kinematic_sides:
             sch = self.schedules[side]
-            for point, in_contact in (("heel", sch.heel_contact), ("toe", sch.toe_contact)):
+            for point, contact in (("heel", sch.heel_contact), ("toe", sch.toe_contact)):
                 x, z = ev.points[f"{point}_{side}"]
-                yield f"{point}_{side} above ground", z, every
+                in_contact = contact & first
+                yield f"{point}_{side} above ground", z, first
                 yield f"{point}_{side} within contact band", s.contact_band_m - z, in_contact
-                yield f"{point}_{side} swing clearance", z - s.swing_clearance_m, sch.mid_swing
+                yield (f"{point}_{side} swing clearance", z - s.swing_clearance_m,
+                       sch.mid_swing & first)
                 anchor, shift = self._anchor(sch.stance_index, in_contact)
                 yield (f"{point}_{side} no forward slip",
                        _Slip(x, anchor, -1.0, s.contact_band_m + shift), in_contact)
                 yield (f"{point}_{side} no backward slip",
                        _Slip(x, anchor, 1.0, s.contact_band_m - shift), in_contact)
+        for side in self.kinetic_sides:
+            sch = self.schedules[side]
             loaded = sch.vertical_share > 0
             inv_share = np.where(loaded, 1.0 / np.where(loaded, sch.vertical_share, 1.0), 0.0)
             fz_i, fx_i = ev.foot_fz[side], ev.foot_fx[side]
@@ -444,16 +480,16 @@ class GaitProblem:
                 ) -> tuple[np.ndarray, np.ndarray]:
         """For each sample, the first contact sample of its stance, and a position shift.
 
-        On a single periodic cycle a stance that began in the previous cycle
-        (stance index −1) is the one that begins later in this cycle, one
-        stride further back: its anchor is that sample with shift −stride.
+        The kinematic rows live on the first cycle, which is periodic: a
+        stance that began in the previous cycle (stance index −1) is the one
+        that begins later in this cycle, one stride further back, so its
+        anchor is that sample with shift −stride.
         """
         index = stance_index.copy()
         shift = np.zeros(index.size)
-        if self.cycles == 1:
-            wrapped = index < 0
-            index[wrapped] += 1
-            shift[wrapped] = -self.gait.stride_m
+        wrapped = index < 0
+        index[wrapped] += 1
+        shift[wrapped] = -self.gait.stride_m
         anchor = np.arange(index.size)
         first: dict[int, int] = {}
         contact = np.flatnonzero(in_contact)

@@ -177,11 +177,12 @@ def test_moving_constant_force_fryba(method):
     loads = MovingLoads(t_s=t, x_m=c * t, force_down_n=np.full_like(t, G_N))
     if method == "newmark":
         resp = solve_newmark(beam, loads, substeps=2)
-        # period error (ωΔt)²/12 over 8 s: ≲ 1e-4 of the peak for the modes that matter
-        tol = 2e-4
+        # period error (ωΔt)²/12 at 1 ms ≈ 3e-7 for mode 1 over 16 rad, and small
+        # higher modes: measured 8e-6 of the peak
+        tol = 5e-5
     else:
         resp = solve_rk45(beam, loads, rtol=1e-10, atol=1e-13)
-        tol = 1e-6  # set by rtol
+        tol = 1e-8  # set by rtol 1e-10 (measured 8e-12)
     expected = fryba_midspan_and_quarter(beam, G_N, c, t)
     got = resp.displacement_m(np.array([beam.length_m / 2, beam.length_m / 4]))
     peak = np.abs(expected).max()
@@ -260,10 +261,10 @@ def test_integrators_agree_on_walking_crossing_with_carried_mass():
     a_nm = nm.acceleration_m_s2(6.0)
     w_rk = rk.displacement_m(6.0)
     w_nm = nm.displacement_m(6.0)
-    # Newmark at Δt = 1 ms: mode 3 (114 rad/s) has a phase drift of ~1e-3 rad per
-    # second; 2e-3 of the peaks leaves a margin of about 2
-    assert np.abs(a_rk - a_nm).max() < 2e-3 * np.abs(a_rk).max()
-    assert np.abs(w_rk - w_nm).max() < 2e-3 * np.abs(w_rk).max()
+    # Newmark at Δt = 1 ms: mode 3 (114 rad/s) drifts in phase by (ωΔt)²/12·ω ≈
+    # 1.2e-3 rad/s, on a small share of the response; measured 2.2e-4 of the peaks
+    assert np.abs(a_rk - a_nm).max() < 1e-3 * np.abs(a_rk).max()
+    assert np.abs(w_rk - w_nm).max() < 1e-3 * np.abs(w_rk).max()
     # near the paper's midspan peak (0.029 m, 3.35 m/s² from its own gait GRF):
     # a loose sanity band only, this is a code load, not the paper's force
     assert 0.015 < np.abs(w_rk).max() < 0.04
@@ -339,15 +340,16 @@ def test_energy_balance_walking_crossing():
     assert eb.damping_dissipation_j > 0
     assert eb.work_carried_mass_j != 0
     # average-acceleration Newmark conserves the trapezoidal energy balance up
-    # to the load interpolation: 1e-4 of the work in is a margin of ~10
-    assert abs(eb.residual_j) < 1e-4 * abs(eb.work_loads_j)
+    # to the load interpolation: measured 4e-6 of the work in
+    assert abs(eb.residual_j) < 2e-5 * abs(eb.work_loads_j)
 
     # the RK45 solution checked on a finer grid (the trapezoidal quadrature of the
     # power is the limiting error, O(Δt²))
     fine = walking_loads(dt_s=0.001)
     rk = solve_rk45(beam, fine, t_end_s=10.0, rtol=1e-9, atol=1e-12)
     eb_rk = energy_balance(beam, fine, rk)
-    assert abs(eb_rk.residual_j) < 1e-3 * abs(eb_rk.work_loads_j)
+    # measured 1.1e-5 of the work in
+    assert abs(eb_rk.residual_j) < 5e-5 * abs(eb_rk.work_loads_j)
 
 
 def test_at_loads_and_contact_acceleration():
@@ -508,3 +510,12 @@ def test_bad_solver_arguments():
     other = MovingLoads(t_s=T + 0.1, x_m=1.5 * T, force_down_n=np.full(5, G_N))
     with pytest.raises(BridgeError, match="at_loads"):
         solve_newmark(beam, loads).at_loads(other)
+
+
+def test_moving_loads_copies_and_freezes_its_arrays():
+    x = np.stack([1.5 * T, 1.5 * T + 0.7], axis=1)
+    loads = MovingLoads(t_s=T, x_m=x, force_down_n=np.full_like(x, G_N))
+    x[0, 0] = 99.0  # the caller's array stays writable and detached
+    assert loads.x_m[0, 0] == 0.0
+    with pytest.raises(ValueError):
+        loads.x_m[0, 0] = 1.0

@@ -1,0 +1,87 @@
+"""Gait results as plain tables: joint angles, foot forces, centres of pressure.
+
+A table is a ``dict`` of equal-length NumPy arrays (column name → values),
+ready for CSV. Joint angles use Winter's clinical signs (hip flexion +, knee
+flexion +, ankle dorsiflexion +), i.e. minus hsi_pin's hip and ankle joint
+angles (:mod:`hsi_pin.anthropometry`).
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+from .problem import Evaluation, GaitProblem
+from .walker import SIDES
+
+# hsi_pin joint angle → clinical angle (Winter's signs)
+CLINICAL_SIGN = {"hip": -1.0, "knee": 1.0, "ankle": -1.0}
+
+
+def clinical_angles_deg(problem: GaitProblem, ev: Evaluation, side: str) -> dict[str, np.ndarray]:
+    """Hip, knee, ankle angles of one leg in Winter's signs, degrees."""
+    walker = problem.walker
+    out = {}
+    for kind, sign in CLINICAL_SIGN.items():
+        jname = f"{kind}_{side}"
+        angle = walker.axis_sign[jname] * ev.q[:, walker.q_index[jname]]
+        out[kind] = np.degrees(sign * angle)
+    return out
+
+
+def centre_of_pressure_m(ev: Evaluation, side: str) -> np.ndarray:
+    """x of a foot's centre of pressure, m (NaN where the foot carries no vertical load)."""
+    fz = ev.foot_fz[side].val
+    loaded = fz > 1e-9 * np.max(np.abs(ev.wrench[1].val))
+    return np.where(loaded, ev.cop_moment[side].val / np.where(loaded, fz, 1.0), np.nan)
+
+
+def gait_table(problem: GaitProblem, ev: Evaluation, time_offset_s: float = 0.0
+               ) -> dict[str, np.ndarray]:
+    """One row per grid point of ``problem``: the ``gait_cycle.csv`` columns.
+
+    Columns: ``phase`` (0–1 within the cycle), ``t_s``; for the left leg
+    ``hip_deg``, ``knee_deg``, ``ankle_deg``, ``grf_vertical_N``,
+    ``grf_horizontal_N``, ``cop_x_m``; the same for the right leg with suffix
+    ``_r``; the total ground reaction ``grf_total_vertical_N``,
+    ``grf_total_horizontal_N``; each joint torque ``torque_<joint>_Nm``
+    (hsi_pin sign, about +y) and power ``power_<joint>_W``; hip position
+    ``hip_x_m``, ``hip_z_m`` and the HAT angle ``hat_deg`` (+ forward).
+    """
+    t = problem.t_s
+    table: dict[str, np.ndarray] = {
+        "phase": np.mod(t / problem.gait.cycle_s, 1.0),
+        "t_s": t + time_offset_s,
+    }
+    for side in SIDES:
+        suffix = "" if side == "l" else "_r"
+        for kind, angle in clinical_angles_deg(problem, ev, side).items():
+            table[f"{kind}_deg{suffix}"] = angle
+        table[f"grf_vertical_N{suffix}"] = ev.foot_fz[side].val
+        table[f"grf_horizontal_N{suffix}"] = ev.foot_fx[side].val
+        table[f"cop_x_m{suffix}"] = centre_of_pressure_m(ev, side)
+    table["grf_total_vertical_N"] = ev.wrench[1].val
+    table["grf_total_horizontal_N"] = ev.wrench[0].val
+    for jname, tau in ev.torques.items():
+        table[f"torque_{jname}_Nm"] = tau.val
+        table[f"power_{jname}_W"] = ev.power[jname].val
+    qi = problem.walker.q_index
+    table["hip_x_m"] = ev.q[:, qi["base_x"]]
+    table["hip_z_m"] = ev.q[:, qi["base_z"]]
+    table["hat_deg"] = np.degrees(ev.q[:, qi["base_pitch"]])
+    return table
+
+
+def write_csv(path: str | Path, table: dict[str, np.ndarray]) -> Path:
+    """Write a table as CSV (header row, ``%.9g`` numbers, empty cells for NaN)."""
+    path = Path(path)
+    names = list(table)
+    columns = [np.asarray(table[n], dtype=float) for n in names]
+    with path.open("w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(names)
+        for row in zip(*columns, strict=True):
+            writer.writerow("" if np.isnan(x) else f"{x:.9g}" for x in row)
+    return path

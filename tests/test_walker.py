@@ -1,0 +1,395 @@
+"""Loading and validating walker URDFs; sign conventions of the joints.
+
+Every malformed case is built by editing the generated text of the built-in
+walker, written to a file, and must raise :class:`~hsi_pin.errors.ModelError`
+whose message names the file and the offending link or joint.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from hsi_pin import dynamics, newton_euler
+from hsi_pin.anthropometry import body_parameters, to_urdf
+from hsi_pin.crosscheck import random_states
+from hsi_pin.errors import ModelError
+from hsi_pin.walker import (
+    BASE_JOINTS,
+    JOINTS,
+    LINKS,
+    POINTS,
+    default_urdf_path,
+    load_walker,
+    planar_body,
+)
+
+TEXT = to_urdf(body_parameters(80.0, 1.75))
+
+
+def joint_block(text: str, name: str) -> str:
+    return re.search(rf'  <joint name="{name}" type="\w+">.*?</joint>\n', text, re.S).group(0)
+
+
+def link_block(text: str, name: str) -> str:
+    m = re.search(rf'  <link name="{name}">.*?</link>\n', text, re.S)
+    return (m or re.search(rf'  <link name="{name}"/>\n', text)).group(0)
+
+
+def edit_joint(name: str, old: str, new: str, text: str = TEXT) -> str:
+    block = joint_block(text, name)
+    assert old in block, (old, block)
+    return text.replace(block, block.replace(old, new))
+
+
+def edit_link(name: str, old: str, new: str, text: str = TEXT) -> str:
+    block = link_block(text, name)
+    assert old in block, (old, block)
+    return text.replace(block, block.replace(old, new))
+
+
+def expect_error(tmp_path: Path, text: str, *fragments: str) -> str:
+    path = tmp_path / "bad_walker.urdf"
+    path.write_text(text)
+    with pytest.raises(ModelError) as info:
+        load_walker(path)
+    message = str(info.value)
+    assert str(path) in message, message
+    for fragment in fragments:
+        assert fragment in message, message
+    return message
+
+
+SHANK_L = link_block(TEXT, "shank_l")
+WORLD = '  <link name="world"/>\n'
+EXTRA_LINK = (
+    '  <link name="head">\n    <inertial>\n      <origin xyz="0 0 0.1" rpy="0 0 0"/>\n'
+    '      <mass value="1"/>\n'
+    '      <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/>\n'
+    "    </inertial>\n  </link>\n"
+)
+
+
+# --------------------------------------------------------------------------
+# the good model
+
+
+def test_default_walker_loads_with_nine_dofs():
+    w = load_walker()
+    assert w.source == str(default_urdf_path())
+    assert w.nq == w.model.nv == 9
+    assert sorted(w.q_index) == sorted(BASE_JOINTS + JOINTS)
+    assert sorted(w.q_index.values()) == list(range(9))
+    assert all(w.axis_sign[j] == 1.0 for j in JOINTS)
+    assert set(w.frame_id) == set(LINKS + POINTS)
+
+
+def test_total_mass_of_loaded_model_equals_body_mass():
+    for mass, height in ((50.0, 1.5), (80.0, 1.75), (120.0, 2.0)):
+        w = load_walker(to_urdf(body_parameters(mass, height)))
+        assert w.total_mass_kg == pytest.approx(mass, rel=1e-9)  # 9-digit URDF numbers
+        assert planar_body(w).total_mass_kg == pytest.approx(w.total_mass_kg, rel=1e-15)
+
+
+def test_planar_body_matches_body_parameters():
+    bp = body_parameters(80.0, 1.75)
+    pb = planar_body(load_walker())
+    for side in ("l", "r"):
+        for seg in ("thigh", "shank", "foot"):
+            s, ref = pb.segments[f"{seg}_{side}"], bp.segment(seg)
+            assert s.mass_kg == pytest.approx(ref.mass_kg, rel=1e-9)
+            assert s.com_m == pytest.approx(ref.com_m, rel=1e-9, abs=1e-12)
+            assert s.inertia_yy_kg_m2 == pytest.approx(ref.inertia_com_kg_m2, rel=1e-8)
+        assert pb.joints[f"knee_{side}"].offset_m == pytest.approx(bp.knee_m, abs=1e-12)
+        assert pb.joints[f"ankle_{side}"].offset_m == pytest.approx(bp.ankle_m, abs=1e-12)
+        assert pb.points_m[f"heel_{side}"] == pytest.approx(bp.heel_m, abs=1e-9)
+        assert pb.points_m[f"toe_{side}"] == pytest.approx(bp.toe_m, abs=1e-9)
+    assert pb.gravity_m_s2 == pytest.approx(9.81)
+
+
+# --------------------------------------------------------------------------
+# malformed files, one test per case
+
+
+def test_not_xml(tmp_path):
+    expect_error(tmp_path, TEXT[:300], "not well-formed XML")
+
+
+def test_no_robot_element(tmp_path):
+    text = TEXT.replace("<robot ", "<robo ").replace("</robot>", "</robo>")
+    expect_error(tmp_path, text, "<robo>", "expected <robot>")
+
+
+def test_missing_link_renamed(tmp_path):
+    expect_error(tmp_path, TEXT.replace('"shank_l"', '"shin_l"'), "missing link 'shank_l'")
+
+
+def test_missing_link_deleted(tmp_path):
+    expect_error(tmp_path, TEXT.replace(SHANK_L, ""), "'shank_l'", "does not define")
+
+
+def test_missing_joint_renamed(tmp_path):
+    expect_error(tmp_path, TEXT.replace('"knee_l"', '"knee_left"'), "missing joint", "'knee_l'")
+
+
+def test_missing_joint_deleted(tmp_path):
+    expect_error(tmp_path, TEXT.replace(joint_block(TEXT, "knee_l"), ""), "'shank_l'",
+                 "missing joint?")
+
+
+@pytest.mark.parametrize("point", ["heel_l", "toe_r"])
+def test_missing_heel_or_toe(tmp_path, point):
+    text = TEXT.replace(link_block(TEXT, point), "").replace(
+        joint_block(TEXT, f"{point}_joint"), "")
+    expect_error(tmp_path, text, "missing point", f"'{point}'")
+
+
+def test_prismatic_joint(tmp_path):
+    text = edit_joint("knee_l", 'type="revolute"', 'type="prismatic"')
+    expect_error(tmp_path, text, "'knee_l'", "expected revolute about ±y")
+
+
+@pytest.mark.parametrize(("axis", "name"), [("1 0 0", "x"), ("0 0 1", "z")])
+def test_wrong_axis_joint(tmp_path, axis, name):
+    text = edit_joint("hip_r", 'xyz="0 1 0"', f'xyz="{axis}"')
+    expect_error(tmp_path, text, "'hip_r'", f"revolute about {name}")
+
+
+def test_skewed_axis_joint(tmp_path):
+    text = edit_joint("ankle_l", 'xyz="0 1 0"', 'xyz="0 0.8 0.6"')
+    expect_error(tmp_path, text, "'ankle_l'", "expected (0, ±1, 0)")
+
+
+def test_joint_between_wrong_links(tmp_path):
+    text = edit_joint("knee_l", '<parent link="thigh_l"/>', '<parent link="hat"/>')
+    expect_error(tmp_path, text, "'knee_l'", "does not hang from link 'thigh_l'")
+
+
+def test_joint_origin_off_plane(tmp_path):
+    text = edit_joint("knee_r", 'xyz="0 0 -0.42875"', 'xyz="0 0.1 -0.42875"')
+    expect_error(tmp_path, text, "'knee_r'", "off the x–z plane")
+
+
+def test_joint_origin_rotated_out_of_plane(tmp_path):
+    text = edit_joint("knee_r", 'rpy="0 0 0"', 'rpy="0.1 0 0"')
+    expect_error(tmp_path, text, "'knee_r'", "off the x–z plane")
+
+
+def test_point_off_plane(tmp_path):
+    text = edit_joint("toe_l_joint", 'xyz="0.145833333 0 -0.06825"',
+                      'xyz="0.145833333 0.02 -0.06825"')
+    expect_error(tmp_path, text, "'toe_l'", "off the x–z plane")
+
+
+def test_com_off_plane(tmp_path):
+    text = edit_link("shank_l", 'xyz="0 0 -0.1864065"', 'xyz="0 0.05 -0.1864065"')
+    expect_error(tmp_path, text, "link 'shank_l'", "centre of mass is off the x–z plane")
+
+
+@pytest.mark.parametrize("mass", ["0", "-1"])
+def test_non_positive_mass(tmp_path, mass):
+    text = edit_link("shank_l", '<mass value="3.72"/>', f'<mass value="{mass}"/>')
+    expect_error(tmp_path, text, "link 'shank_l'", "expected a positive mass")
+
+
+@pytest.mark.parametrize(("old", "new"), [('iyy="0.0628786397"', 'iyy="-0.0628786397"'),
+                                          ('ixx="0.0628786397"', 'ixx="0"')])
+def test_inertia_not_positive_definite(tmp_path, old, new):
+    text = edit_link("shank_l", old, new)
+    expect_error(tmp_path, text, "link 'shank_l'", "not positive definite")
+
+
+@pytest.mark.parametrize("kind", ["floating", "planar"])
+def test_base_joint_in_file(tmp_path, kind):
+    base = (WORLD + f'  <joint name="root" type="{kind}">\n    <parent link="world"/>\n'
+            '    <child link="hat"/>\n    <axis xyz="0 1 0"/>\n  </joint>\n')
+    text = TEXT.replace('  <link name="hat">', base + '  <link name="hat">')
+    expect_error(tmp_path, text, "'root'", f"'{kind}'", "must not carry a base joint")
+
+
+def test_extra_moving_joint(tmp_path):
+    neck = ('  <joint name="neck" type="revolute">\n    <parent link="hat"/>\n'
+            '    <child link="head"/>\n    <origin xyz="0 0 0.5" rpy="0 0 0"/>\n'
+            '    <axis xyz="0 1 0"/>\n'
+            '    <limit lower="-1" upper="1" effort="10" velocity="5"/>\n  </joint>\n')
+    text = TEXT.replace("</robot>", EXTRA_LINK + neck + "</robot>")
+    expect_error(tmp_path, text, "unexpected moving joint", "'neck'")
+
+
+def test_extra_fixed_link_is_accepted_and_its_mass_counted():
+    fixed = ('  <joint name="neck" type="fixed">\n    <parent link="hat"/>\n'
+             '    <child link="head"/>\n    <origin xyz="0 0 0.5" rpy="0 0 0"/>\n  </joint>\n')
+    w = load_walker(TEXT.replace("</robot>", EXTRA_LINK + fixed + "</robot>"))
+    assert w.total_mass_kg == pytest.approx(81.0, rel=1e-9)
+    assert planar_body(w).segments["hat"].mass_kg == pytest.approx(54.24 + 1.0, rel=1e-9)
+
+
+def test_name_map_with_unknown_canonical_name():
+    with pytest.raises(ModelError, match=r"planar_walker.urdf.*unknown canonical.*'pelvis'"):
+        load_walker(name_map={"pelvis": "torso"})
+
+
+def test_missing_mapped_name_is_reported_with_the_mapping(tmp_path):
+    path = tmp_path / "w.urdf"
+    path.write_text(TEXT)
+    with pytest.raises(ModelError, match=r"w\.urdf: missing joint.*'knee_l' \(mapped to 'LKnee'\)"):
+        load_walker(path, name_map={"knee_l": "LKnee"})
+
+
+RENAME = {
+    "hat": "torso", "thigh_l": "LThigh", "shank_l": "LShin", "foot_l": "LFoot",
+    "thigh_r": "RThigh", "shank_r": "RShin", "foot_r": "RFoot",
+    "hip_l": "LHipPitch", "knee_l": "LKneePitch", "ankle_l": "LAnklePitch",
+    "hip_r": "RHipPitch", "knee_r": "RKneePitch", "ankle_r": "RAnklePitch",
+    "heel_l": "LHeel", "toe_l": "LToe", "heel_r": "RHeel", "toe_r": "RToe",
+}
+
+
+def test_name_map_that_maps_correctly():
+    text = TEXT
+    for canonical, theirs in RENAME.items():
+        text = text.replace(f'"{canonical}"', f'"{theirs}"')
+    assert '"hat"' not in text and '"knee_l"' not in text
+    with pytest.raises(ModelError, match="missing"):
+        load_walker(text)
+    w = load_walker(text, name_map=RENAME)
+    ref = load_walker()
+    assert w.q_index == ref.q_index  # canonical names, same layout
+    assert w.frame_id.keys() == ref.frame_id.keys()
+    s = random_states(ref, 30, seed=0)
+    t_map, r_map = dynamics.joint_torques(w, s["q"], s["v"], s["a"], s["foot_force_n"],
+                                          s["foot_point_m"], s["a_g"])
+    t_ref, r_ref = dynamics.joint_torques(ref, s["q"], s["v"], s["a"], s["foot_force_n"],
+                                          s["foot_point_m"], s["a_g"])
+    np.testing.assert_allclose(t_map, t_ref, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(r_map, r_ref, rtol=1e-12, atol=1e-9)
+    assert planar_body(w) == planar_body(ref)
+
+
+def test_axis_minus_y_gives_the_same_torques_up_to_the_sign_convention():
+    """Flip every leg axis to −y (and the limits with it): hsi_pin's angle is −q.
+
+    With q_flipped = −q on the leg joints (and v, a likewise) the motion is the
+    same, so hsi_pin's torques and the residual are identical, while
+    Pinocchio's generalised forces of the leg joints change sign.
+    """
+    text = TEXT.replace('<axis xyz="0 1 0"/>', '<axis xyz="0 -1 0"/>')
+
+    def flip_limits(m: re.Match) -> str:
+        lo, hi = float(m.group(1)), float(m.group(2))
+        return f'<limit lower="{-hi:.9g}" upper="{-lo:.9g}"'
+
+    text = re.sub(r'<limit lower="([-\d.e]+)" upper="([-\d.e]+)"', flip_limits, text)
+    flipped = load_walker(text)
+    ref = load_walker()
+    assert all(flipped.axis_sign[j] == -1.0 for j in JOINTS)
+    s = random_states(ref, 40, seed=1)
+    legs = [ref.q_index[j] for j in JOINTS]
+    assert [flipped.q_index[j] for j in JOINTS] == legs
+    q, v, a = (s[k].copy() for k in ("q", "v", "a"))
+    for x in (q, v, a):
+        x[:, legs] *= -1
+    args = (s["foot_force_n"], s["foot_point_m"], s["a_g"])
+    t_flip, r_flip = dynamics.joint_torques(flipped, q, v, a, *args)
+    t_ref, r_ref = dynamics.joint_torques(ref, s["q"], s["v"], s["a"], *args)
+    np.testing.assert_allclose(t_flip, t_ref, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(r_flip, r_ref, rtol=1e-12, atol=1e-9)
+    tau_flip = dynamics.rnea(flipped, q, v, a, s["a_g"])
+    tau_ref = dynamics.rnea(ref, s["q"], s["v"], s["a"], s["a_g"])
+    np.testing.assert_allclose(tau_flip[:, legs], -tau_ref[:, legs], rtol=1e-12, atol=1e-9)
+    # The NE path reads the sign from the PlanarBody and agrees too.
+    t_ne, r_ne = newton_euler.joint_torques(planar_body(flipped), q, v, a, *args)
+    np.testing.assert_allclose(t_ne, t_ref, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(r_ne, r_ref, rtol=1e-12, atol=1e-9)
+
+
+# --------------------------------------------------------------------------
+# sign conventions (Pinocchio revolute-y, x forward, z up)
+
+
+def _frames(walker, q):
+    model, data = walker.model, walker.create_data()
+    pin.framesForwardKinematics(model, data, q)
+    return {name: data.oMf[walker.frame_id[name]].translation[[0, 2]].copy()
+            for name in LINKS + POINTS}
+
+
+def _upright(walker):
+    q = np.zeros(walker.nq)
+    q[walker.q_index["base_z"]] = 1.0
+    return q
+
+
+@pytest.fixture(scope="module")
+def walker():
+    return load_walker()
+
+
+def test_zero_pose_stands_upright(walker):
+    f = _frames(walker, _upright(walker))
+    for side in ("l", "r"):
+        assert f[f"shank_{side}"][0] == pytest.approx(0.0)  # knee under the hip
+        assert f[f"foot_{side}"][0] == pytest.approx(0.0)  # ankle under the knee
+        assert f[f"heel_{side}"][0] < 0 < f[f"toe_{side}"][0]  # toe forward
+        assert f[f"heel_{side}"][1] == pytest.approx(f[f"toe_{side}"][1])  # sole level
+        assert f[f"foot_{side}"][1] < f[f"shank_{side}"][1] < f["hat"][1]
+
+
+def test_positive_hip_angle_swings_the_foot_backward(walker):
+    q0 = _upright(walker)
+    q = q0.copy()
+    q[walker.q_index["hip_l"]] = 0.3
+    f0, f = _frames(walker, q0), _frames(walker, q)
+    assert f["foot_l"][0] < f0["foot_l"][0] - 0.1  # ankle moved to −x (hip extension)
+    assert f["foot_r"] == pytest.approx(f0["foot_r"])  # the other leg did not move
+
+
+def test_positive_knee_angle_is_flexion(walker):
+    q = _upright(walker)
+    q[walker.q_index["knee_l"]] = 0.5
+    f = _frames(walker, q)
+    # The shank swings back relative to the (vertical) thigh: ankle behind the knee.
+    assert f["foot_l"][0] < f["shank_l"][0] - 0.1
+    assert f["foot_l"][1] > _frames(walker, _upright(walker))["foot_l"][1]  # and rises
+
+
+def test_positive_ankle_angle_lowers_the_toe(walker):
+    q0 = _upright(walker)
+    q = q0.copy()
+    q[walker.q_index["ankle_l"]] = 0.3
+    f0, f = _frames(walker, q0), _frames(walker, q)
+    assert f["toe_l"][1] < f0["toe_l"][1] - 0.01  # plantarflexion: toe down
+    assert f["heel_l"][1] > f0["heel_l"][1]  # heel up
+    assert f["foot_l"] == pytest.approx(f0["foot_l"])  # ankle stays
+
+
+def test_positive_base_pitch_leans_the_trunk_forward(walker):
+    q = _upright(walker)
+    q[walker.q_index["base_pitch"]] = 0.2
+    model, data = walker.model, walker.create_data()
+    pin.framesForwardKinematics(model, data, q)
+    hat = walker.frame_id["hat"]
+    lever = model.inertias[model.frames[hat].parentJoint].lever  # HAT COM, above the hip
+    assert data.oMf[hat].act(lever)[0] > 0.05  # moved forward (+x)
+    assert _frames(walker, q)["foot_l"][0] < -0.05  # and the legs, hanging, swing back
+
+
+def test_rotation_convention_matches_the_newton_euler_formula(walker):
+    """Rotation about +y by θ maps frame (x, z) to world (x cos θ + z sin θ, −x sin θ + z cos θ)."""
+    theta = 0.37
+    rot = pin.utils.rotate("y", theta)
+    x, z = 0.3, -0.8
+    world = rot @ np.array([x, 0.0, z])
+    expected = [x * np.cos(theta) + z * np.sin(theta), -x * np.sin(theta) + z * np.cos(theta)]
+    assert world[[0, 2]] == pytest.approx(expected, abs=1e-15)
+    body = planar_body(walker)
+    q = _upright(walker)
+    q[walker.q_index["base_pitch"]] = theta
+    kin = newton_euler.kinematics(body, q)
+    f = _frames(walker, q)
+    for point in POINTS:
+        assert kin.position(point)[0] == pytest.approx(f[point], abs=1e-12)
