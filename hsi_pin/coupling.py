@@ -15,7 +15,8 @@ is the self-consistent response for those kinematics. The loop is
    at each foot's centre of pressure, shares s_i;
 2. the bridge solve → the contact acceleration a_g produced, eq. (14);
 3. the residual max|a_g,produced − a_g,k| / max|a_g,produced|; stop when it
-   is below ``tolerance`` (the gait is then optimal for the a_g it produces);
+   is below ``tolerance`` (the gait is then optimal for the a_g it produces,
+   to that tolerance);
 4. a_g,k+1 = a_g,k + relaxation (a_g,produced − a_g,k); re-optimise the gait
    minimising the mean E_m per cycle on the span with a_g,k+1 (warm start).
 
@@ -163,7 +164,10 @@ def bridge_response(
     ev = problem.evaluate(coeffs)
     loads, x_entry = foot_loads(problem, ev, carried_mass)
     t_end = float(problem.t_s[-1] + problem.dt_s + free_vibration_s)
-    response = solve(beam, loads, t_end, method=method)
+    # Newmark substeps: the 100-per-cycle gait grid is coarse for the third
+    # mode (ω Δt ≈ 1.1 at 18 Hz); 4 substeps bring it within ~0.1 % of RK45.
+    options = {"substeps": 4} if method == "newmark" else {}
+    response = solve(beam, loads, t_end, method=method, **options)
     a_g = response.at_loads(loads).contact_acceleration_m_s2
     return loads, response, a_g, x_entry
 
@@ -229,7 +233,8 @@ def solve_coupled(
             break
         a_used = a_used + coupling.relaxation * (a_prod - a_used)
         problem = make(a_used)
-        solution = optimise_gait(problem, coeffs, solver_settings, progress, stage="bridge gait")
+        solution = optimise_gait(problem, coeffs, solver_settings, progress,
+                                 stage="bridge gait", screen=True)
         coeffs = solution.coeffs
 
     if solution is None:

@@ -46,18 +46,28 @@ class SolverSettings:
     kkt_tolerance : float
         Largest accepted relative first-order optimality residual
         ||∇f − Jᵀλ||∞ / max(1, ||∇f||∞).
+    restarts : int
+        How often SLSQP is restarted from where its line search stalled
+        short of feasibility.
+    screening_margin : float
+        Rows with a slack below this (m, rad, body weights) are kept when a
+        warm-started solve screens its rows (``optimise_gait(screen=True)``).
     """
 
     max_iterations: int = 400
     tolerance: float = 1e-8
     feasibility_tolerance: float = 1e-4
     kkt_tolerance: float = 1e-3
+    restarts: int = 2
+    screening_margin: float = 0.02
 
     def __post_init__(self) -> None:
         if not (isinstance(self.max_iterations, int) and self.max_iterations >= 1):
             raise ScenarioError(f"solver.max_iterations = {self.max_iterations!r}; expected a "
                                 "positive integer")
-        for key in ("tolerance", "feasibility_tolerance", "kkt_tolerance"):
+        if not (isinstance(self.restarts, int) and self.restarts >= 0):
+            raise ScenarioError(f"solver.restarts = {self.restarts!r}; expected an integer >= 0")
+        for key in ("tolerance", "feasibility_tolerance", "kkt_tolerance", "screening_margin"):
             value = getattr(self, key)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ScenarioError(f"solver.{key} = {value!r}; expected a positive number")
@@ -169,6 +179,7 @@ def optimise_gait(
     settings: SolverSettings | None = None,
     progress: Progress | None = stderr_progress,
     stage: str = "gait",
+    screen: bool = False,
 ) -> GaitSolution:
     """Minimise E_m subject to the gait constraints with SLSQP and exact derivatives.
 
@@ -182,6 +193,11 @@ def optimise_gait(
         Receives one line per iteration (``None`` for silence).
     stage : str
         Label of the progress lines.
+    screen : bool
+        Start SLSQP with only the rows within ``settings.screening_margin``
+        of being active at ``x0`` (for warm starts near the optimum: SLSQP's
+        cost grows with the rows), adding rows the iterates approach until
+        the end point satisfies all of them.
 
     Returns
     -------
@@ -205,20 +221,60 @@ def optimise_gait(
                      f"max violation {entry['max_violation']:.2e}  "
                      f"elapsed {entry['elapsed_s']:6.1f} s")
 
-    res = minimize(
-        problem.objective,
-        np.asarray(x0, dtype=float),
-        jac=problem.objective_gradient,
-        method="SLSQP",
-        constraints=[{"type": "ineq", "fun": problem.constraint_values,
-                      "jac": problem.constraint_jacobian}],
-        callback=callback,
-        options={"maxiter": settings.max_iterations, "ftol": settings.tolerance},
-    )
-    x = np.asarray(res.x, dtype=float)
+    x = np.asarray(x0, dtype=float)
+    nit = 0
+    n_rows = problem.constraint_values(x).size
+    if screen:
+        active = problem.constraint_values(x) < settings.screening_margin
+    else:
+        active = np.ones(n_rows, dtype=bool)
+    multipliers = np.zeros(n_rows)
+    attempt = 0
+    while True:
+        rows = np.flatnonzero(active)
+        res = minimize(
+            problem.objective,
+            x,
+            jac=problem.objective_gradient,
+            method="SLSQP",
+            constraints=[{"type": "ineq",
+                          "fun": lambda c, r=rows: problem.constraint_values(c)[r],
+                          "jac": lambda c, r=rows: problem.constraint_jacobian(c)[r]}],
+            callback=callback,
+            options={"maxiter": max(1, settings.max_iterations - nit),
+                     "ftol": settings.tolerance},
+        )
+        x = np.asarray(res.x, dtype=float)
+        nit += int(res.nit)
+        multipliers[:] = 0.0
+        lam = getattr(res, "multipliers", None)
+        if lam is not None and np.size(lam) == rows.size:
+            multipliers[rows] = lam
+        g = problem.constraint_values(x)
+        # Screened-out rows that the solution approaches or violates join the
+        # set; the final point then satisfies every row and is a KKT point of
+        # a problem holding all its active rows, hence of the full problem.
+        newly = ~active & (g < settings.screening_margin)
+        if np.any(newly & (g < 0)) and nit < settings.max_iterations:
+            active |= newly
+            if progress is not None:
+                progress(f"[{stage}] {int(newly.sum())} more constraint rows now near "
+                         f"active ({int(active.sum())} of {n_rows}); continuing")
+            continue
+        # SLSQP's line search can stall ("Positive directional derivative",
+        # status 8) short of feasibility; a restart from where it stopped
+        # rebuilds its quasi-Newton matrix and usually finishes the job.
+        stalled = (not res.success and res.status == 8
+                   and max(0.0, -g.min()) > settings.feasibility_tolerance)
+        if stalled and attempt < settings.restarts and nit < settings.max_iterations:
+            attempt += 1
+            if progress is not None:
+                progress(f"[{stage}] restart {attempt}: {res.message}")
+            continue
+        break
     violation = problem.max_violation(x)
     kkt = _kkt_residual(problem.objective_gradient(x), problem.constraint_jacobian(x),
-                        getattr(res, "multipliers", None))
+                        multipliers)
     feasible = violation <= settings.feasibility_tolerance
     stationary = bool(res.success) or (np.isfinite(kkt) and kkt <= settings.kkt_tolerance)
     converged = feasible and stationary
@@ -238,7 +294,7 @@ def optimise_gait(
     return GaitSolution(
         coeffs=x,
         converged=bool(converged),
-        iterations=int(res.nit),
+        iterations=nit,
         message=verdict,
         wall_time_s=time.perf_counter() - start,
         energy_j=problem.energy_per_cycle_j(x),

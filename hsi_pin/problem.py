@@ -25,8 +25,8 @@ Constraint rows (all written as g(c) ≥ 0 and scaled to metres, radians or
 body weights): joint ranges; sole points above ground; in contact, the
 contact point within ``contact_band`` of the ground and not sliding by more
 than ``contact_band`` from where it landed; swing clearance at mid swing;
-Fz ≥ 0; friction |F_ix| ≤ μ F_iz; each centre of pressure within its
-contact patch. Stride length x_ankle(T) − x_ankle(0) = V T and periodicity
+friction |F_ix| ≤ μ F_iz (which implies F_z ≥ 0); each centre of
+pressure within its contact patch. Stride length x_ankle(T) − x_ankle(0) = V T and periodicity
 hold by construction of the basis (tested).
 
 Derivatives are exact: Pinocchio's ``computeRNEADerivatives`` and frame
@@ -49,7 +49,7 @@ from .contact import contact_points, foot_schedule
 from .dynamics import gravity_vector
 from .errors import ScenarioError
 from .gait import GaitBasis, GaitParameters
-from .walker import BASE_JOINTS, JOINTS, SIDES, Walker, planar_body
+from .walker import BASE_JOINTS, JOINTS, POINTS, SIDES, Walker, planar_body
 
 POINT_NAMES = ("heel", "toe")
 JOINT_KINDS = ("hip", "knee", "ankle")
@@ -251,6 +251,7 @@ class GaitProblem:
                 sign = walker.axis_sign[f"{kind}_l"]
                 limits[kind] = tuple(sorted((sign * lo, sign * hi)))
         self.joint_limits_rad = limits
+        self._moving_support = bool(np.any(self.a_g))
         self._cache: tuple[bytes, Evaluation] | None = None
         self._rows_cache: tuple[bytes, tuple[np.ndarray, np.ndarray]] | None = None
 
@@ -274,41 +275,13 @@ class GaitProblem:
         key = coeffs.tobytes()
         if self._cache is not None and self._cache[0] == key:
             return self._cache[1]
-        walker, model, data = self.walker, self.walker.model, self._data
+        walker = self.walker
         q = self._maps[0] @ coeffs + self.offsets[0]
         v = self._maps[1] @ coeffs + self.offsets[1]
         a = self._maps[2] @ coeffs + self.offsets[2]
         n, nq = q.shape
         m = 3 * nq
-        tau = np.empty((n, nq))
-        dtau = np.empty((n, nq, m))
-        point_fids = {f"{p}_{s}": walker.frame_id[f"{p}_{s}"] for s in SIDES for p in POINT_NAMES}
-        joint_ids = {j: walker.joint_id[j] for j in JOINTS}
-        pos = {name: np.empty((n, 2)) for name in (*point_fids, *joint_ids)}
-        dpos = {name: np.zeros((n, 2, m)) for name in pos}
-        g0 = GRAVITY_M_S2
-        saved = model.gravity.copy()
-        lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-        try:
-            for k in range(n):
-                model.gravity = pin.Motion(gravity_vector(g0, self.a_g[k]))
-                pin.computeRNEADerivatives(model, data, q[k], v[k], a[k])
-                tau[k] = data.tau
-                dtau[k, :, :nq] = data.dtau_dq
-                dtau[k, :, nq : 2 * nq] = data.dtau_dv
-                mass = np.triu(data.M)
-                dtau[k, :, 2 * nq :] = mass + mass.T - np.diag(np.diag(mass))
-                pin.computeJointJacobians(model, data, q[k])
-                pin.updateFramePlacements(model, data)
-                for name, fid in point_fids.items():
-                    pos[name][k] = data.oMf[fid].translation[[0, 2]]
-                    dpos[name][k, :, :nq] = pin.getFrameJacobian(model, data, fid, lwa)[[0, 2]]
-                for name, jid in joint_ids.items():
-                    pos[name][k] = data.oMi[jid].translation[[0, 2]]
-                    dpos[name][k, :, :nq] = pin.getJointJacobian(model, data, jid, lwa)[[0, 2]]
-        finally:
-            model.gravity = saved
-
+        tau, dtau, pos, dpos = self._cycle_dynamics(q, v, a)
         qi = walker.q_index
         wrench = [Jet(tau[:, qi[b]], dtau[:, qi[b]]) for b in BASE_JOINTS]
         fx, fz, m_h = wrench
@@ -320,9 +293,9 @@ class GaitProblem:
         # moment about the world origin: M_O = M_h + (h × F)_y = M_h + h_z Fx − h_x Fz
         m_o = m_h + hz * fx - hx * fz
         points = {name: [Jet(pos[name][:, i], dpos[name][:, i]) for i in range(2)]
-                  for name in point_fids}
+                  for name in POINTS}
         joints_pos = {name: [Jet(pos[name][:, i], dpos[name][:, i]) for i in range(2)]
-                      for name in joint_ids}
+                      for name in JOINTS}
         ref, lo, hi = {}, {}, {}
         margin = self.settings.cop_margin_m
         for side in SIDES:
@@ -357,6 +330,70 @@ class GaitProblem:
                         power, foot_fx, foot_fz, cop_moment, g_off, ref, lo, hi)
         self._cache = (key, ev)
         return ev
+
+    def _cycle_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray):
+        """RNEA, its derivatives and the point kinematics on every grid sample.
+
+        Pinocchio runs on the first cycle only, with standard gravity. The gait
+        is periodic, so later cycles repeat it one stride further on (x is the
+        only coordinate that differs, by the stride, and the dynamics is
+        invariant to it), and a vertical support acceleration shifts gravity:
+        RNEA(q, v, a; g + a_g) = RNEA(q, v, a; g) + (a_g / g) G(q) exactly, with
+        G the generalised gravity, and the same for the q-derivative. This is
+        the gravity shift of :func:`hsi_pin.dynamics.rnea`, evaluated once per
+        grid phase instead of once per sample (a test checks the two agree).
+        """
+        walker, model, data = self.walker, self.walker.model, self._data
+        per = self.settings.grid_points
+        nq = q.shape[1]
+        m = 3 * nq
+        point_fids = {f"{p}_{s}": walker.frame_id[f"{p}_{s}"] for s in SIDES for p in POINT_NAMES}
+        joint_ids = {j: walker.joint_id[j] for j in JOINTS}
+        names = (*point_fids, *joint_ids)
+        tau = np.empty((per, nq))
+        grav = np.empty((per, nq))
+        dtau = np.zeros((per, nq, m))
+        dgrav = np.empty((per, nq, nq))
+        upper = np.empty((per, nq, nq))
+        pos = {name: np.empty((per, 2)) for name in names}
+        dpos = {name: np.zeros((per, 2, m)) for name in names}
+        saved = model.gravity.copy()
+        lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        try:
+            model.gravity = pin.Motion(gravity_vector(GRAVITY_M_S2, 0.0))
+            for k in range(per):
+                pin.computeRNEADerivatives(model, data, q[k], v[k], a[k])
+                tau[k] = data.tau
+                dtau[k, :, :nq] = data.dtau_dq
+                dtau[k, :, nq : 2 * nq] = data.dtau_dv
+                upper[k] = data.M  # only the upper triangle is filled
+                if self._moving_support:
+                    grav[k] = pin.computeGeneralizedGravity(model, data, q[k])
+                    dgrav[k] = pin.computeGeneralizedGravityDerivatives(model, data, q[k])
+                pin.computeJointJacobians(model, data, q[k])
+                pin.updateFramePlacements(model, data)
+                for name, fid in point_fids.items():
+                    pos[name][k] = data.oMf[fid].translation[[0, 2]]
+                    dpos[name][k, :, :nq] = pin.getFrameJacobian(model, data, fid, lwa)[[0, 2]]
+                for name, jid in joint_ids.items():
+                    pos[name][k] = data.oMi[jid].translation[[0, 2]]
+                    dpos[name][k, :, :nq] = pin.getJointJacobian(model, data, jid, lwa)[[0, 2]]
+        finally:
+            model.gravity = saved
+        triu = np.triu(upper)
+        dtau[:, :, 2 * nq :] = triu + np.swapaxes(np.triu(upper, 1), 1, 2)
+        reps = self.cycles
+        tau, dtau = np.tile(tau, (reps, 1)), np.tile(dtau, (reps, 1, 1))
+        if self._moving_support:
+            scale = self.a_g / GRAVITY_M_S2
+            tau += scale[:, None] * np.tile(grav, (reps, 1))
+            dtau[:, :, :nq] += scale[:, None, None] * np.tile(dgrav, (reps, 1, 1))
+        shift = self.gait.stride_m * np.repeat(np.arange(reps), per)
+        for name in names:
+            pos[name] = np.tile(pos[name], (reps, 1))
+            pos[name][:, 0] += shift
+            dpos[name] = np.tile(dpos[name], (reps, 1, 1))
+        return tau, dtau, pos, dpos
 
     def _to_coeffs(self, jac: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
         """Chain per-sample derivatives (N, m) through the Fourier maps → (N or len(rows), nc)."""
@@ -447,7 +484,9 @@ class GaitProblem:
                 yield f"{jname} below upper limit", hi - angle, first
         bw = 1.0 / self.weight_n
         mu = self.gait.friction_coefficient
-        yield "vertical GRF non-negative", ev.wrench[1] * bw, every
+        # F_z ≥ 0 needs no rows of its own: the two friction rows of a loaded
+        # foot add up to 2 μ F_z ≥ 0, and some foot is loaded at every sample
+        # (by half-periodicity in the symmetric single-cycle case).
         for side in self.kinematic_sides:
             sch = self.schedules[side]
             for point, contact in (("heel", sch.heel_contact), ("toe", sch.toe_contact)):

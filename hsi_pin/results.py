@@ -38,7 +38,7 @@ def centre_of_pressure_m(ev: Evaluation, side: str) -> np.ndarray:
     return np.where(loaded, ev.cop_moment[side].val / np.where(loaded, fz, 1.0), np.nan)
 
 
-def gait_table(problem: GaitProblem, ev: Evaluation, time_offset_s: float = 0.0
+def gait_table(problem: GaitProblem, ev: Evaluation, rows: slice | None = None
                ) -> dict[str, np.ndarray]:
     """One row per grid point of ``problem``: the ``gait_cycle.csv`` columns.
 
@@ -49,11 +49,19 @@ def gait_table(problem: GaitProblem, ev: Evaluation, time_offset_s: float = 0.0
     ``grf_total_horizontal_N``; each joint torque ``torque_<joint>_Nm``
     (hsi_pin sign, about +y) and power ``power_<joint>_W``; hip position
     ``hip_x_m``, ``hip_z_m`` and the HAT angle ``hat_deg`` (+ forward).
+    ``rows`` selects grid samples (e.g. one cycle of a crossing).
     """
+    table = _full_gait_table(problem, ev)
+    if rows is not None:
+        table = {name: values[rows] for name, values in table.items()}
+    return table
+
+
+def _full_gait_table(problem: GaitProblem, ev: Evaluation) -> dict[str, np.ndarray]:
     t = problem.t_s
     table: dict[str, np.ndarray] = {
         "phase": np.mod(t / problem.gait.cycle_s, 1.0),
-        "t_s": t + time_offset_s,
+        "t_s": t,
     }
     for side in SIDES:
         suffix = "" if side == "l" else "_r"
@@ -85,3 +93,29 @@ def write_csv(path: str | Path, table: dict[str, np.ndarray]) -> Path:
         for row in zip(*columns, strict=True):
             writer.writerow("" if np.isnan(x) else f"{x:.9g}" for x in row)
     return path
+
+
+def stick_figure_data(problem: GaitProblem, ev: Evaluation) -> dict[str, np.ndarray]:
+    """World positions for drawing the walker at each grid sample.
+
+    Returns ``hip``, ``hat_com``, ``knee_l``, ``ankle_l``, ``heel_l``,
+    ``toe_l`` (and ``_r``), each (N, 2) world (x, z) in m; ``cop_l``/``cop_r``
+    (N,) centre-of-pressure x (NaN in swing); ``grf_l``/``grf_r`` (N, 2)
+    ground force (Fx, Fz) on each foot, N.
+    """
+    from .newton_euler import kinematics  # the hand-derived path needs no Pinocchio data
+
+    qi = problem.walker.q_index
+    out: dict[str, np.ndarray] = {"hip": ev.q[:, [qi["base_x"], qi["base_z"]]]}
+    kin = kinematics(problem.body, ev.q)
+    out["hat_com"] = kin.com["hat"]
+    for side in SIDES:
+        for joint in ("knee", "ankle"):
+            x, z = ev.joints_pos[f"{joint}_{side}"]
+            out[f"{joint}_{side}"] = np.stack([x.val, z.val], axis=1)
+        for point in ("heel", "toe"):
+            x, z = ev.points[f"{point}_{side}"]
+            out[f"{point}_{side}"] = np.stack([x.val, z.val], axis=1)
+        out[f"cop_{side}"] = centre_of_pressure_m(ev, side)
+        out[f"grf_{side}"] = np.stack([ev.foot_fx[side].val, ev.foot_fz[side].val], axis=1)
+    return out

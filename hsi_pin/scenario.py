@@ -160,12 +160,18 @@ class CouplingSettings:
     max_iterations : int
     tolerance : float
         Converged when max_t |a_g used − a_g produced| ≤ tolerance × max_t |a_g|.
+        Default 2.5 %: re-optimising the gait for almost the same a_g from a
+        nearby start lands on gaits about 0.3 % apart in E_m (the optimum is
+        flat) whose a_g differ by 1–2 % of its peak; below that the loop
+        measures the optimiser's resolution, not the coupling. The bridge
+        response reported is exactly consistent with the final gait's forces
+        (the pedestrian's mass is carried in the bridge equations).
     relaxation : float
         a_g(next) = a_g(used) + relaxation · (a_g(produced) − a_g(used)).
     """
 
     max_iterations: int = 8
-    tolerance: float = 0.01
+    tolerance: float = 0.025
     relaxation: float = 1.0
 
     def __post_init__(self) -> None:

@@ -1,0 +1,196 @@
+"""The ``hsi-pin`` command: a thin shell over the library, no physics here.
+
+Exit codes: 0 success; 1 a solve that did not converge (its outputs are
+still written, with ``converged: false``) or a failed check; 2 bad input
+(one line naming the file, key, link or value).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from .errors import HsiPinError, SolverError
+
+
+def _cmd_urdf(args: argparse.Namespace) -> int:
+    from .anthropometry import body_parameters, to_urdf
+    from .walker import load_walker
+
+    text = to_urdf(body_parameters(args.mass, args.height))
+    load_walker(text)  # what we write must load
+    if args.output == "-":
+        sys.stdout.write(text)
+    else:
+        Path(args.output).write_text(text)
+        print(f"wrote {args.output} ({args.mass:g} kg, {args.height:g} m)", file=sys.stderr)
+    return 0
+
+
+def _cmd_crosscheck(args: argparse.Namespace) -> int:
+    from .crosscheck import crosscheck
+    from .walker import load_walker
+
+    result = crosscheck(load_walker(args.urdf), n_samples=args.samples, seed=args.seed)
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=2))
+    else:
+        print(result.format_table())
+    return 0 if result.max_rel_error <= 1e-9 else 1
+
+
+def _cmd_scenario(args: argparse.Namespace) -> int:
+    from .scenario import scenario_to_toml
+
+    sys.stdout.write(scenario_to_toml())
+    return 0
+
+
+def _headline(summary: dict) -> str:
+    rows = [("", "rigid ground", "on the bridge")]
+    rigid, hsi = summary["rigid"], summary.get("hsi")
+
+    def cell(obj: dict | None, key: str, fmt: str) -> str:
+        return fmt.format(obj[key]) if obj and obj.get(key) is not None else "-"
+
+    rows.append(("E_m per gait cycle (J)", cell(rigid, "energy_J", "{:.1f}"),
+                 cell(hsi, "energy_J", "{:.1f}")))
+    rows.append(("peak vertical GRF (N)", cell(rigid, "peak_vertical_grf_N", "{:.0f}"),
+                 cell(hsi, "peak_vertical_grf_N", "{:.0f}")))
+    rows.append(("max constraint violation", cell(rigid, "max_constraint_violation", "{:.1e}"),
+                 cell(hsi, "max_constraint_violation", "{:.1e}")))
+    if hsi:
+        rows.append(("peak contact acceleration (m/s^2)", "-",
+                     cell(hsi, "peak_contact_acceleration_m_s2", "{:.3f}")))
+        rows.append(("peak midspan displacement (m)", "-",
+                     cell(hsi, "peak_midspan_displacement_m", "{:.4f}")))
+        rows.append(("peak midspan acceleration (m/s^2)", "-",
+                     cell(hsi, "peak_midspan_acceleration_m_s2", "{:.3f}")))
+        rows.append(("walker-bridge consistency residual", "-",
+                     cell(hsi, "self_consistency_residual", "{:.1e}")))
+    width = max(len(r[0]) for r in rows)
+    return "\n".join(f"{a:<{width}}  {b:>14}  {c:>14}" for a, b, c in rows)
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from .optimise import stderr_progress
+    from .pipeline import run_bridge, run_rigid, write_outputs
+    from .scenario import load_scenario
+    from .serviceability import Verdict
+
+    scenario = load_scenario(args.scenario)
+    progress = None if args.quiet else stderr_progress
+    start = time.perf_counter()
+    rigid = run_rigid(scenario, progress)
+    bridge = None
+    if args.ground == "bridge":
+        if not rigid.converged and progress is not None:
+            progress("[run] the rigid-ground optimisation did not converge; walking the bridge "
+                     "from where it stopped")
+        bridge = run_bridge(scenario, rigid, progress)
+    files = write_outputs(args.out, scenario, rigid, bridge, time.perf_counter() - start)
+    summary = json.loads(files["summary"].read_text())
+    print(_headline(summary))
+    if "serviceability" in summary:
+        print(Verdict(**summary["serviceability"]).line())
+    print(f"outputs in {args.out}/: " + ", ".join(sorted(p.name for p in files.values())))
+    if not summary["converged"]:
+        messages = [summary["rigid"]["message"]]
+        if "hsi" in summary:
+            messages.append(summary["hsi"]["message"])
+        print("NOT CONVERGED (converged: false in summary.json): " + " | ".join(messages),
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from .compare import compare_models, write_comparison
+    from .optimise import stderr_progress
+    from .pipeline import run_bridge, run_rigid
+    from .scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    progress = None if args.quiet else stderr_progress
+    rigid = run_rigid(scenario, progress)
+    bridge = run_bridge(scenario, rigid, progress)
+    predictive = {
+        "predictive gait, rigid-ground forces (no interaction)": bridge.no_interaction,
+        "predictive gait, fully coupled": bridge.coupled.response,
+    }
+    comparison = compare_models(
+        scenario.bridge.beam(), rigid.walker.total_mass_kg, scenario.gait.pacing_hz,
+        scenario.gait.speed_m_s, free_vibration_s=scenario.bridge.free_vibration_s,
+        predictive=predictive)
+    files = write_comparison(args.out, comparison)
+    for r in comparison.results:
+        print(f"{r.name:<55} peak {r.peak_acceleration_m_s2:6.3f} m/s^2  "
+              f"RMS(1 s) {r.max_rms_1s_m_s2:6.3f}  {r.comfort_class}")
+    print(f"outputs in {args.out}/: " + ", ".join(sorted(p.name for p in files.values())))
+    converged = rigid.converged and bridge.converged
+    if not converged:
+        print("NOT CONVERGED: the predictive gait rows come from a gait that did not converge: "
+              + bridge.coupled.message, file=sys.stderr)
+    return 0 if converged else 1
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser (also used by the docs)."""
+    parser = argparse.ArgumentParser(
+        prog="hsi-pin",
+        description="Vertical human-structure interaction: a predictive gait model "
+                    "(Pinocchio) walking on a modal footbridge.")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("run", help="optimise the gait on rigid ground, then walk the bridge")
+    p.add_argument("scenario", nargs="?", help="scenario TOML (default: the paper's case)")
+    p.add_argument("--ground", choices=("bridge", "rigid"), default="bridge",
+                   help="rigid: stop after the rigid-ground gait (default: bridge)")
+    p.add_argument("--out", default="hsi_out", help="output folder (default: ./hsi_out)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    p.set_defaults(func=_cmd_run)
+
+    p = sub.add_parser("compare", help="design-code load models and the predictive gait on "
+                                       "the scenario's bridge")
+    p.add_argument("scenario", nargs="?", help="scenario TOML (default: the paper's case)")
+    p.add_argument("--out", default="hsi_out", help="output folder (default: ./hsi_out)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    p.set_defaults(func=_cmd_compare)
+
+    p = sub.add_parser("scenario", help="print the default scenario (the paper's case) as TOML")
+    p.set_defaults(func=_cmd_scenario)
+
+    p = sub.add_parser("urdf", help="write a walker URDF from body mass and height (Winter)")
+    p.add_argument("--mass", type=float, required=True, help="body mass, kg")
+    p.add_argument("--height", type=float, required=True, help="body height, m")
+    p.add_argument("-o", "--output", default="-", help="output file (default: stdout)")
+    p.set_defaults(func=_cmd_urdf)
+
+    p = sub.add_parser("crosscheck", help="Pinocchio RNEA against the hand-derived "
+                                          "Newton-Euler path on random states")
+    p.add_argument("urdf", nargs="?", help="walker URDF (default: the built-in walker)")
+    p.add_argument("--samples", type=int, default=200, help="random states (default 200)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    p.set_defaults(func=_cmd_crosscheck)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``hsi-pin``."""
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except SolverError as exc:
+        print(f"hsi-pin: {exc}", file=sys.stderr)
+        return 1
+    except HsiPinError as exc:
+        print(f"hsi-pin: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

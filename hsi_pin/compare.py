@@ -1,0 +1,722 @@
+"""Predictive gait against the pedestrian load models of design codes, on one bridge.
+
+A bridge engineer checks a footbridge with a code load model (a moving force,
+a Fourier walking force, or a spring–mass–damper pedestrian). This module runs
+every such model over the same beam, for the same pedestrian (mass, pacing
+frequency, speed), puts the caller's predictive-gait responses beside them and
+summarises each by the serviceability numbers of :mod:`hsi_pin.serviceability`
+at midspan.
+
+The crossing is the same for every design-code model: the pedestrian enters at
+the left support (``x = 0``) at ``t = 0``, walks at constant speed until it
+leaves the span at ``t = L / v``, and the beam then vibrates freely.
+
+SI units throughout: s, m, kg, N, Hz, m/s².
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import textwrap
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from numpy.typing import NDArray
+
+from hsi_pin.bridge import BeamResponse, ModalBeam, solve
+from hsi_pin.errors import BridgeError
+from hsi_pin.loads import (
+    STANDARD_GRAVITY_M_S2,
+    MovingConstantForce,
+    MovingFourierForce,
+    SpringMassDamperPedestrian,
+    solve_smd_crossing,
+)
+from hsi_pin.serviceability import COMFORT_CLASSES, EN1990_VERTICAL_LIMIT_M_S2, verdict
+
+__all__ = [
+    "CONSTANT_FORCE",
+    "FOURIER_BACHMANN_AMMANN",
+    "FOURIER_ISO_10137",
+    "FOURIER_YOUNG",
+    "NEWMARK_STEPS_PER_PERIOD",
+    "SMD_PEDESTRIAN",
+    "Comparison",
+    "DesignCodeModel",
+    "ModelResult",
+    "compare_models",
+    "crossing_time_grid_s",
+    "design_code_models",
+    "newmark_substeps",
+    "write_comparison",
+]
+
+FloatArray = NDArray[np.float64]
+
+CONSTANT_FORCE = "moving constant force"
+FOURIER_BACHMANN_AMMANN = "Fourier: Bachmann & Ammann 1987"
+FOURIER_YOUNG = "Fourier: Young 2001"
+FOURIER_ISO_10137 = "Fourier: ISO 10137"
+SMD_PEDESTRIAN = "SMD pedestrian (Shahabpoor et al.)"
+
+NEWMARK_STEPS_PER_PERIOD = 40
+"""Newmark steps per period of the highest beam mode.
+
+Average-acceleration Newmark has no amplitude error but a period error of about
+``(ω Δt)²/12``; 40 steps per period (``ω Δt = 2π/40``) keep it at 0.2 % in the
+highest mode and far below that in mode 1, which carries the resonant response.
+"""
+
+# Fourier models by name → the loads.py constructor (all share (mass, pacing))
+_FOURIER = {
+    FOURIER_BACHMANN_AMMANN: MovingFourierForce.bachmann_ammann,
+    FOURIER_YOUNG: MovingFourierForce.young_2001,
+    FOURIER_ISO_10137: MovingFourierForce.iso_10137,
+}
+
+# pacing ranges in which loads.py accepts each DLF set, Hz (see its docstrings)
+_PACING_RANGE_HZ = {FOURIER_YOUNG: (1.0, 2.8), FOURIER_ISO_10137: (1.2, 2.4)}
+
+LoadModel = MovingConstantForce | MovingFourierForce | SpringMassDamperPedestrian
+
+
+# ---------------------------------------------------------------------------
+# validation
+# ---------------------------------------------------------------------------
+
+
+def _positive(name: str, value: float) -> float:
+    v = float(value)
+    if not math.isfinite(v) or v <= 0.0:
+        raise BridgeError(f"{name} must be a finite number > 0, got {value!r}")
+    return v
+
+
+def _non_negative(name: str, value: float) -> float:
+    v = float(value)
+    if not math.isfinite(v) or v < 0.0:
+        raise BridgeError(f"{name} must be a finite number >= 0, got {value!r}")
+    return v
+
+
+# ---------------------------------------------------------------------------
+# time grid and integrator resolution
+# ---------------------------------------------------------------------------
+
+
+def crossing_time_grid_s(length_m: float, speed_m_s: float, dt_s: float) -> FloatArray:
+    """Uniform time grid of one crossing, from entry to exit.
+
+    Parameters
+    ----------
+    length_m : float
+        Span L in m.
+    speed_m_s : float
+        Walking speed v in m/s (> 0).
+    dt_s : float
+        Largest sample spacing in s; the spacing used is ``L / v / ceil(L / (v dt_s))``
+        so that the last sample falls exactly on the exit ``t = L / v``.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        Times in s from 0 to ``L / v``, N ≥ 2.
+    """
+    length = _positive("length_m", length_m)
+    speed = _positive("speed_m_s", speed_m_s)
+    dt = _positive("dt_s", dt_s)
+    crossing_s = length / speed
+    # the small allowance keeps an exact multiple from gaining an extra sample
+    n_steps = max(1, math.ceil(crossing_s / dt - 1e-9))
+    return np.linspace(0.0, crossing_s, n_steps + 1)
+
+
+def newmark_substeps(
+    beam: ModalBeam, dt_s: float, steps_per_period: int = NEWMARK_STEPS_PER_PERIOD
+) -> int:
+    """Newmark substeps per load sample that resolve the beam's highest mode.
+
+    Parameters
+    ----------
+    beam : ModalBeam
+    dt_s : float
+        Load sample spacing in s.
+    steps_per_period : int
+        Required Newmark steps per period of the highest mode.
+
+    Returns
+    -------
+    int
+        ``ceil(dt_s f_max steps_per_period)``, at least 1.
+    """
+    dt = _positive("dt_s", dt_s)
+    f_max_hz = max(beam.frequencies_hz)
+    return max(1, math.ceil(dt * f_max_hz * steps_per_period - 1e-9))
+
+
+# ---------------------------------------------------------------------------
+# the design-code models
+# ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class DesignCodeModel:
+    """One design-code pedestrian load model, ready to cross a beam.
+
+    Attributes
+    ----------
+    name : str
+        Label used in tables and figures.
+    load : MovingConstantForce, MovingFourierForce or SpringMassDamperPedestrian
+        The :mod:`hsi_pin.loads` model with its parameters.
+    source : str
+        Where its parameters come from.
+    """
+
+    name: str
+    load: LoadModel
+    source: str
+
+    def run(
+        self,
+        beam: ModalBeam,
+        speed_m_s: float,
+        *,
+        dt_s: float = 0.005,
+        free_vibration_s: float = 2.0,
+    ) -> BeamResponse:
+        """Beam response to one crossing followed by free vibration.
+
+        Moving forces are integrated with average-acceleration Newmark on the
+        load grid refined by :func:`newmark_substeps`; the SMD pedestrian
+        interacts with the deck and is integrated together with it (RK45, with
+        steps no longer than the sample spacing).
+
+        Parameters
+        ----------
+        beam : ModalBeam
+        speed_m_s : float
+            Walking speed in m/s (> 0).
+        dt_s : float
+            Largest output sample spacing in s.
+        free_vibration_s : float
+            Duration in s of the free vibration after the pedestrian leaves.
+
+        Returns
+        -------
+        BeamResponse
+            On the crossing grid followed by the free-vibration samples.
+        """
+        t_s = crossing_time_grid_s(beam.length_m, speed_m_s, dt_s)
+        t_end_s = float(t_s[-1]) + _non_negative("free_vibration_s", free_vibration_s)
+        if isinstance(self.load, SpringMassDamperPedestrian):
+            return solve_smd_crossing(beam, self.load, speed_m_s, t_s, t_end_s=t_end_s).response
+        loads = self.load.moving_loads(t_s, speed_m_s)
+        substeps = newmark_substeps(beam, float(t_s[1] - t_s[0]))
+        return solve(beam, loads, t_end_s, method="newmark", substeps=substeps)
+
+    def parameters(self) -> dict[str, object]:
+        """The model's parameters, JSON-ready (SI units in the keys)."""
+        load = self.load
+        out: dict[str, object] = {"mass_kg": load.mass_kg, "gravity_m_s2": load.gravity_m_s2}
+        if isinstance(load, MovingFourierForce):
+            out.update(
+                pacing_frequency_hz=load.pacing_frequency_hz,
+                dlfs=list(load.dlfs),
+                phases_rad=list(load.phases_rad),
+            )
+        elif isinstance(load, SpringMassDamperPedestrian):
+            walk = load.walking_force
+            out.update(
+                frequency_hz=load.frequency_hz,
+                damping_ratio=load.damping_ratio,
+                modal_mass_kg=load.smd_mass_kg,
+                walking_force=None if walk is None else walk.source,
+                walking_force_dlfs=None if walk is None else list(walk.dlfs),
+                walking_force_phases_rad=None if walk is None else list(walk.phases_rad),
+            )
+        return out
+
+
+def design_code_models(
+    mass_kg: float,
+    pacing_hz: float,
+    *,
+    gravity_m_s2: float = STANDARD_GRAVITY_M_S2,
+    smd_frequency_hz: float | None = None,
+    smd_damping_ratio: float | None = None,
+    smd_modal_mass_kg: float | None = None,
+    smd_walking_force: str | None = FOURIER_BACHMANN_AMMANN,
+) -> tuple[DesignCodeModel, ...]:
+    """The design-code models compared, for one pedestrian.
+
+    In this order: the moving constant force ``G = m g``; the Fourier walking
+    forces with the DLFs of Bachmann & Ammann (1987), Young (2001) and ISO 10137
+    (2007) as :class:`hsi_pin.loads.MovingFourierForce` defines them; the
+    spring–mass–damper pedestrian (:class:`hsi_pin.loads.SpringMassDamperPedestrian`)
+    driven by one of those Fourier forces.
+
+    Parameters
+    ----------
+    mass_kg : float
+        Body mass in kg.
+    pacing_hz : float
+        Step frequency in Hz. Young's DLFs need 1.0–2.8 Hz, ISO 10137's 1.2–2.4 Hz.
+    gravity_m_s2 : float
+        Acceleration of gravity in m/s².
+    smd_frequency_hz, smd_damping_ratio : float, optional
+        SMD natural frequency in Hz and damping ratio; ``None`` keeps the
+        defaults of :class:`~hsi_pin.loads.SpringMassDamperPedestrian`.
+    smd_modal_mass_kg : float, optional
+        SMD moving mass in kg; ``None``: the body mass.
+    smd_walking_force : str or None
+        Name of the Fourier model (one of the ``FOURIER_*`` names) whose
+        harmonic part drives the SMD at the contact point; ``None`` for an
+        undriven SMD (the weight only, through the spring and damper).
+
+    Returns
+    -------
+    tuple of DesignCodeModel
+
+    Raises
+    ------
+    BridgeError
+        For a non-positive mass or pacing frequency, a pacing frequency outside
+        a DLF set's range, or an unknown ``smd_walking_force``.
+    """
+    mass = _positive("mass_kg", mass_kg)
+    pacing = _positive("pacing_hz", pacing_hz)
+    gravity = _positive("gravity_m_s2", gravity_m_s2)
+    for name, (lo, hi) in _PACING_RANGE_HZ.items():
+        # checked here so that the message names this function's parameter
+        if not lo <= pacing <= hi:
+            raise BridgeError(
+                f"pacing_hz = {pacing} Hz is outside the {lo}–{hi} Hz range of the '{name}' DLFs"
+            )
+    if smd_walking_force is not None and smd_walking_force not in _FOURIER:
+        raise BridgeError(
+            f"smd_walking_force must be None or one of {sorted(_FOURIER)}, "
+            f"got {smd_walking_force!r}"
+        )
+
+    def fourier(name: str) -> MovingFourierForce:
+        force = _FOURIER[name](mass, pacing)
+        if gravity != force.gravity_m_s2:
+            force = MovingFourierForce(
+                mass, pacing, force.dlfs, force.phases_rad, gravity, force.source
+            )
+        return force
+
+    models = [
+        DesignCodeModel(
+            CONSTANT_FORCE,
+            MovingConstantForce(mass_kg=mass, gravity_m_s2=gravity),
+            "static weight G = m g",
+        )
+    ]
+    models += [DesignCodeModel(name, fourier(name), fourier(name).source) for name in _FOURIER]
+    smd_options: dict[str, float] = {}
+    if smd_frequency_hz is not None:
+        smd_options["frequency_hz"] = smd_frequency_hz
+    if smd_damping_ratio is not None:
+        smd_options["damping_ratio"] = smd_damping_ratio
+    drive = None if smd_walking_force is None else fourier(smd_walking_force)
+    smd = SpringMassDamperPedestrian(
+        mass_kg=mass,
+        modal_mass_kg=smd_modal_mass_kg,
+        walking_force=drive,
+        gravity_m_s2=gravity,
+        **smd_options,
+    )
+    drive_text = "undriven" if drive is None else f"driven by the {drive.source} force"
+    models.append(
+        DesignCodeModel(
+            SMD_PEDESTRIAN,
+            smd,
+            f"Shahabpoor, Pavic & Racic (2016, 2017) ranges as in the project NOTES; {drive_text}",
+        )
+    )
+    return tuple(models)
+
+
+# ---------------------------------------------------------------------------
+# results
+# ---------------------------------------------------------------------------
+
+
+def _read_only(values: FloatArray) -> FloatArray:
+    arr = np.array(values, dtype=float)
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class ModelResult:
+    """Midspan serviceability numbers of one model's crossing.
+
+    Attributes
+    ----------
+    name : str
+    kind : str
+        ``"design code"`` or ``"predictive"``.
+    source : str
+        Where the model's parameters come from (empty for predictive input).
+    parameters : dict
+        The model's parameters, JSON-ready (empty for predictive input).
+    peak_acceleration_m_s2 : float
+        Largest |midspan acceleration| in m/s², crossing and free vibration.
+    max_rms_1s_m_s2 : float
+        Largest 1 s running RMS of the midspan acceleration in m/s².
+    peak_displacement_m : float
+        Largest |midspan displacement| in m (the deflection is downward).
+    comfort_class, comfort_description : str
+        Sétra/HiVoSS class of the peak acceleration.
+    en1990_ok : bool
+        Peak within the EN 1990 Annex A2 limit.
+    t_s, acceleration_m_s2 : ndarray, shape (N,)
+        Midspan acceleration history (upward positive), for the figures.
+    """
+
+    name: str
+    kind: str
+    source: str
+    parameters: Mapping[str, object]
+    peak_acceleration_m_s2: float
+    max_rms_1s_m_s2: float
+    peak_displacement_m: float
+    comfort_class: str
+    comfort_description: str
+    en1990_ok: bool
+    t_s: FloatArray
+    acceleration_m_s2: FloatArray
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready numbers (no histories)."""
+        return {
+            "name": self.name,
+            "kind": self.kind,
+            "source": self.source,
+            "parameters": dict(self.parameters),
+            "peak_acceleration_m_s2": self.peak_acceleration_m_s2,
+            "max_rms_1s_m_s2": self.max_rms_1s_m_s2,
+            "peak_displacement_m": self.peak_displacement_m,
+            "comfort_class": self.comfort_class,
+            "comfort_description": self.comfort_description,
+            "en1990_ok": self.en1990_ok,
+        }
+
+
+def _midspan_result(
+    name: str,
+    kind: str,
+    response: BeamResponse,
+    source: str = "",
+    parameters: Mapping[str, object] | None = None,
+) -> ModelResult:
+    midspan_m = 0.5 * response.beam.length_m
+    t_s = np.asarray(response.t_s, dtype=float)
+    acc = response.acceleration_m_s2(midspan_m)
+    disp = response.displacement_m(midspan_m)
+    v = verdict(t_s, acc)
+    return ModelResult(
+        name=name,
+        kind=kind,
+        source=source,
+        parameters=dict(parameters or {}),
+        peak_acceleration_m_s2=v.peak_acceleration_m_s2,
+        max_rms_1s_m_s2=v.max_rms_1s_m_s2,
+        peak_displacement_m=float(np.max(np.abs(disp))),
+        comfort_class=v.comfort_class,
+        comfort_description=v.comfort_description,
+        en1990_ok=bool(v.en1990_ok),
+        t_s=_read_only(t_s),
+        acceleration_m_s2=_read_only(acc),
+    )
+
+
+def _beam_dict(beam: ModalBeam) -> dict[str, object]:
+    return {
+        "length_m": beam.length_m,
+        "mass_per_length_kg_m": beam.mass_per_length_kg_m,
+        "frequencies_hz": list(beam.frequencies_hz),
+        "damping_ratios": list(beam.damping_ratios),
+        "flexural_rigidity_n_m2": beam.flexural_rigidity_n_m2,
+        "modal_masses_kg": beam.modal_masses_kg.tolist(),
+    }
+
+
+@dataclass(frozen=True, eq=False)
+class Comparison:
+    """All models' midspan results for one pedestrian on one beam.
+
+    Attributes
+    ----------
+    beam : ModalBeam
+    mass_kg, pacing_hz, speed_m_s : float
+        The pedestrian: body mass in kg, step frequency in Hz, speed in m/s.
+    crossing_s, free_vibration_s, dt_s : float
+        Crossing time ``L / v``, free vibration after it and largest sample
+        spacing of the design-code runs, in s.
+    results : tuple of ModelResult
+        The design-code models (in :func:`design_code_models` order), then the
+        predictive responses (in the caller's order).
+    """
+
+    beam: ModalBeam
+    mass_kg: float
+    pacing_hz: float
+    speed_m_s: float
+    crossing_s: float
+    free_vibration_s: float
+    dt_s: float
+    results: tuple[ModelResult, ...]
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Model names in result order."""
+        return tuple(r.name for r in self.results)
+
+    def result(self, name: str) -> ModelResult:
+        """The result of the model called ``name``."""
+        for r in self.results:
+            if r.name == name:
+                return r
+        raise KeyError(f"no model named {name!r}; models: {list(self.names)}")
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready inputs, criteria and per-model numbers (no histories)."""
+        lower = 0.0
+        classes = {}
+        for upper, label, text in COMFORT_CLASSES:
+            # JSON has no infinity: the open-ended top class gets null
+            classes[label] = {
+                "from_m_s2": lower,
+                "to_m_s2": upper if math.isfinite(upper) else None,
+                "description": text,
+            }
+            lower = upper
+        return {
+            "inputs": {
+                "beam": _beam_dict(self.beam),
+                "mass_kg": self.mass_kg,
+                "pacing_hz": self.pacing_hz,
+                "speed_m_s": self.speed_m_s,
+                "crossing_s": self.crossing_s,
+                "free_vibration_s": self.free_vibration_s,
+                "dt_s": self.dt_s,
+                "response_point_m": 0.5 * self.beam.length_m,
+            },
+            "criteria": {
+                "comfort_classes": classes,
+                "en1990_vertical_limit_m_s2": EN1990_VERTICAL_LIMIT_M_S2,
+            },
+            "models": [r.to_dict() for r in self.results],
+        }
+
+
+def compare_models(
+    beam: ModalBeam,
+    mass_kg: float,
+    pacing_hz: float,
+    speed_m_s: float,
+    free_vibration_s: float = 2.0,
+    dt_s: float = 0.005,
+    predictive: Mapping[str, BeamResponse] | None = None,
+) -> Comparison:
+    """Run every design-code model over ``beam`` and summarise all at midspan.
+
+    Parameters
+    ----------
+    beam : ModalBeam
+    mass_kg : float
+        Body mass in kg.
+    pacing_hz : float
+        Step frequency in Hz.
+    speed_m_s : float
+        Walking speed in m/s (> 0); the crossing lasts ``L / speed_m_s``.
+    free_vibration_s : float
+        Free vibration after the pedestrian leaves, in s.
+    dt_s : float
+        Largest output sample spacing in s (Newmark substeps the beam's highest
+        mode on top of it, :func:`newmark_substeps`).
+    predictive : mapping of str to BeamResponse, optional
+        Responses computed elsewhere (e.g. the predictive gait model), by name;
+        each must be of this ``beam``. They are summarised on their own time grids.
+
+    Returns
+    -------
+    Comparison
+
+    Raises
+    ------
+    BridgeError
+        For non-positive mass, pacing, speed or ``dt_s``, negative
+        ``free_vibration_s``, a predictive response of another beam or a
+        predictive name that repeats a design-code model's.
+    """
+    mass = _positive("mass_kg", mass_kg)
+    pacing = _positive("pacing_hz", pacing_hz)
+    speed = _positive("speed_m_s", speed_m_s)
+    free_s = _non_negative("free_vibration_s", free_vibration_s)
+    dt = _positive("dt_s", dt_s)
+    models = design_code_models(mass, pacing)
+    predictive = dict(predictive or {})
+    taken = {m.name for m in models}
+    for name, response in predictive.items():
+        if name in taken:
+            raise BridgeError(f"predictive[{name!r}] repeats the name of a design-code model")
+        if not isinstance(response, BeamResponse):
+            raise BridgeError(
+                f"predictive[{name!r}] must be a BeamResponse, got {type(response).__name__}"
+            )
+        if response.beam != beam:
+            raise BridgeError(
+                f"predictive[{name!r}] was computed on another beam ({response.beam}); "
+                f"expected {beam}"
+            )
+    results = [
+        _midspan_result(
+            m.name,
+            "design code",
+            m.run(beam, speed, dt_s=dt, free_vibration_s=free_s),
+            m.source,
+            m.parameters(),
+        )
+        for m in models
+    ]
+    results += [_midspan_result(name, "predictive", r) for name, r in predictive.items()]
+    return Comparison(
+        beam=beam,
+        mass_kg=mass,
+        pacing_hz=pacing,
+        speed_m_s=speed,
+        crossing_s=beam.length_m / speed,
+        free_vibration_s=free_s,
+        dt_s=dt,
+        results=tuple(results),
+    )
+
+
+# ---------------------------------------------------------------------------
+# output
+# ---------------------------------------------------------------------------
+
+# shading of the comfort classes (CL1 … CL4), light enough to read curves over
+_BAND_COLOURS = ("#2ca02c", "#bcbd22", "#ff7f0e", "#d62728")
+_BAND_ALPHA = 0.12
+# Software would otherwise record the matplotlib version; PNGs carry no time stamp
+_PNG_METADATA: dict[str, str | None] = {"Software": None}
+_DPI = 120
+
+
+def _band_edges_m_s2(top_m_s2: float) -> list[tuple[float, float, str]]:
+    """(lower, upper, label) of each comfort class, the open class cut at ``top_m_s2``."""
+    edges, lower = [], 0.0
+    for upper, label, _ in COMFORT_CLASSES:
+        edges.append((lower, min(upper, top_m_s2), label))
+        lower = upper
+        if upper >= top_m_s2:
+            break
+    return edges
+
+
+def _axis_top_m_s2(comparison: Comparison) -> float:
+    peak = max((r.peak_acceleration_m_s2 for r in comparison.results), default=0.0)
+    # always show the EN 1990 limit and at least the first two bands
+    return 1.15 * max(peak, 1.0)
+
+
+def _save(fig: Figure, path: Path) -> Path:
+    FigureCanvasAgg(fig)
+    fig.savefig(path, format="png", dpi=_DPI, metadata=_PNG_METADATA)
+    return path
+
+
+def _plot_histories(comparison: Comparison, path: Path) -> Path:
+    fig = Figure(figsize=(10.0, 5.5), layout="constrained")
+    ax = fig.add_subplot()
+    top = _axis_top_m_s2(comparison)
+    for (lo, hi, label), colour in zip(_band_edges_m_s2(top), _BAND_COLOURS, strict=False):
+        ax.axhspan(lo, hi, color=colour, alpha=_BAND_ALPHA, lw=0, label=f"{label} band")
+        ax.axhspan(-hi, -lo, color=colour, alpha=_BAND_ALPHA, lw=0)
+    limit = EN1990_VERTICAL_LIMIT_M_S2
+    ax.axhline(limit, color="k", ls="--", lw=1.0, label=f"EN 1990 ±{limit} m/s²")
+    ax.axhline(-limit, color="k", ls="--", lw=1.0)
+    ax.axvline(comparison.crossing_s, color="0.4", ls=":", lw=1.0, label="pedestrian leaves")
+    for r in comparison.results:
+        ls = "-" if r.kind == "design code" else "-."
+        ax.plot(r.t_s, r.acceleration_m_s2, ls=ls, lw=1.0, label=r.name)
+    ax.set_ylim(-top, top)
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel("midspan acceleration (m/s²), upward +")
+    ax.set_title(
+        f"Midspan acceleration: {comparison.mass_kg:g} kg pedestrian, "
+        f"{comparison.pacing_hz:g} Hz pacing, {comparison.speed_m_s:g} m/s, "
+        f"L = {comparison.beam.length_m:g} m, f1 = {comparison.beam.frequencies_hz[0]:g} Hz"
+    )
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
+    return _save(fig, path)
+
+
+def _plot_peaks(comparison: Comparison, path: Path) -> Path:
+    fig = Figure(figsize=(9.0, 5.5), layout="constrained")
+    ax = fig.add_subplot()
+    top = _axis_top_m_s2(comparison)
+    for (lo, hi, label), colour in zip(_band_edges_m_s2(top), _BAND_COLOURS, strict=False):
+        ax.axhspan(lo, hi, color=colour, alpha=2 * _BAND_ALPHA, lw=0)
+        # class labels at the right edge (axes x, data y), at the foot of each
+        # band so that CL2's does not sit on the EN 1990 line at 0.7
+        ax.text(
+            0.995, lo + 0.01 * top, label, transform=ax.get_yaxis_transform(),
+            ha="right", va="bottom", fontsize="small", color="0.25",
+        )  # fmt: skip
+    limit = EN1990_VERTICAL_LIMIT_M_S2
+    ax.axhline(limit, color="k", ls="--", lw=1.0, label=f"EN 1990 limit {limit} m/s²")
+    positions = np.arange(len(comparison.results))
+    peaks = [r.peak_acceleration_m_s2 for r in comparison.results]
+    colours = ["C0" if r.kind == "design code" else "C3" for r in comparison.results]
+    bars = ax.bar(positions, peaks, color=colours, width=0.6, zorder=3)
+    ax.bar_label(bars, labels=[f"{p:.3g}" for p in peaks], padding=2, fontsize="small")
+    ax.set_xticks(positions, [textwrap.fill(r.name, 18) for r in comparison.results])
+    ax.tick_params(axis="x", labelsize="small")
+    ax.set_xlim(-0.6, len(comparison.results) - 0.4)
+    ax.set_ylim(0.0, top)
+    ax.set_ylabel("peak |midspan acceleration| (m/s²)")
+    ax.set_title("Peak midspan acceleration per model, Sétra/HiVoSS comfort classes")
+    ax.legend(loc="upper left", fontsize="small")
+    return _save(fig, path)
+
+
+def write_comparison(out_dir: str | Path, comparison: Comparison) -> dict[str, Path]:
+    """Write the comparison's JSON and its two figures.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        Directory, created if missing.
+    comparison : Comparison
+
+    Returns
+    -------
+    dict of str to Path
+        ``"json"`` → ``compare.json``; ``"midspan_acceleration"`` →
+        ``compare_midspan_acceleration.png`` (histories with the comfort bands
+        and the EN 1990 limit); ``"peaks"`` → ``compare_peaks.png`` (bar chart
+        of the peaks against the classes). The PNGs are byte-identical on rerun.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    json_path = out / "compare.json"
+    json_path.write_text(json.dumps(comparison.to_dict(), indent=2) + "\n", encoding="utf-8")
+    return {
+        "json": json_path,
+        "midspan_acceleration": _plot_histories(
+            comparison, out / "compare_midspan_acceleration.png"
+        ),
+        "peaks": _plot_peaks(comparison, out / "compare_peaks.png"),
+    }

@@ -1,0 +1,387 @@
+"""The main job as library calls: rigid ground, then the bridge, then the files.
+
+``run_rigid`` → ``run_bridge`` → ``write_outputs``; the command line
+(:mod:`hsi_pin.cli`) is a thin shell around these, so a Python user gets the
+same results::
+
+    from hsi_pin.scenario import load_scenario
+    from hsi_pin.pipeline import run_rigid, run_bridge, write_outputs
+    scenario = load_scenario()              # the paper's case
+    rigid = run_rigid(scenario)
+    bridge = run_bridge(scenario, rigid)
+    write_outputs("hsi_out", scenario, rigid, bridge)
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from .bridge import BeamResponse, MovingLoads
+from .coupling import CoupledResult, bridge_response, solve_coupled
+from .optimise import GaitSolution, Progress, initial_guess, optimise_gait, stderr_progress
+from .problem import GaitProblem
+from .results import gait_table, stick_figure_data, write_csv
+from .scenario import Scenario
+from .serviceability import Verdict, verdict
+from .walker import SIDES, Walker
+
+FINE_GRID_FACTOR = 4
+"""The optimum is re-checked on a grid this many times denser (between the nodes)."""
+
+
+@dataclass
+class RigidRun:
+    """The gait optimised on rigid ground.
+
+    Attributes
+    ----------
+    walker : Walker
+    problem : GaitProblem
+        One cycle on the scenario's grid.
+    solution : GaitSolution
+    fine_energy_j, fine_max_violation : float
+        E_m and the largest violation on a grid :data:`FINE_GRID_FACTOR`
+        times denser (the motion is analytic, so it can be evaluated anywhere).
+    """
+
+    walker: Walker
+    problem: GaitProblem
+    solution: GaitSolution
+    fine_energy_j: float
+    fine_max_violation: float
+
+    @property
+    def converged(self) -> bool:
+        """Optimiser converged and every constraint holds within tolerance."""
+        return self.solution.converged
+
+    def table(self) -> dict[str, np.ndarray]:
+        """The ``gait_cycle.csv`` table."""
+        return gait_table(self.problem, self.problem.evaluate(self.solution.coeffs))
+
+
+def run_rigid(scenario: Scenario, progress: Progress | None = stderr_progress) -> RigidRun:
+    """Optimise the gait on rigid ground from Winter's gait."""
+    walker = scenario.load_walker()
+    problem = GaitProblem(walker, scenario.gait, scenario.problem)
+    x0 = initial_guess(problem.basis, walker)
+    solution = optimise_gait(problem, x0, scenario.solver, progress, stage="rigid gait")
+    fine = GaitProblem(walker, scenario.gait,
+                       replace(scenario.problem,
+                               grid_points=FINE_GRID_FACTOR * scenario.problem.grid_points))
+    return RigidRun(walker, problem, solution, fine.energy_per_cycle_j(solution.coeffs),
+                    fine.max_violation(solution.coeffs))
+
+
+@dataclass
+class BridgeRun:
+    """The walker's crossing of the bridge.
+
+    Attributes
+    ----------
+    coupled : CoupledResult
+    no_interaction : BeamResponse
+        The bridge under the rigid-ground gait's forces, no pedestrian mass
+        and no feedback (what a moving-force model of the same gait gives).
+    no_interaction_loads : MovingLoads
+    """
+
+    coupled: CoupledResult
+    no_interaction: BeamResponse
+    no_interaction_loads: MovingLoads
+
+    @property
+    def converged(self) -> bool:
+        """Gait optimisations converged and walker and bridge are consistent."""
+        return self.coupled.converged
+
+
+def run_bridge(scenario: Scenario, rigid: RigidRun,
+               progress: Progress | None = stderr_progress) -> BridgeRun:
+    """Walk the scenario's bridge starting from the rigid-ground optimum."""
+    beam = scenario.bridge.beam()
+    coupled = solve_coupled(
+        rigid.walker, scenario.gait, beam, rigid.solution.coeffs, scenario.problem,
+        scenario.solver, scenario.coupling, carried_mass=scenario.bridge.pedestrian_mass,
+        free_vibration_s=scenario.bridge.free_vibration_s, method=scenario.bridge.integrator,
+        progress=progress)
+    still = GaitProblem(rigid.walker, scenario.gait, scenario.problem,
+                        cycles=coupled.plan.cycles, costed_cycles=coupled.plan.cycles_on_span)
+    loads, response, _, _ = bridge_response(still, rigid.solution.coeffs, beam, False,
+                                            scenario.bridge.free_vibration_s,
+                                            scenario.bridge.integrator)
+    return BridgeRun(coupled, response, loads)
+
+
+# ----------------------------------------------------------------------------
+# tables and summary
+# ----------------------------------------------------------------------------
+
+
+def midspan_cycle(bridge: BridgeRun) -> int:
+    """Index of the gait cycle whose mid-cycle hip position is nearest midspan."""
+    c = bridge.coupled
+    per = c.problem.settings.grid_points
+    ev = c.problem.evaluate(c.solution.coeffs)
+    hip_x = ev.q[:, c.problem.walker.q_index["base_x"]] + c.x_entry_m
+    mid = hip_x[per // 2 :: per][: c.plan.cycles_on_span]
+    return int(np.argmin(np.abs(mid - 0.5 * c.response.beam.length_m)))
+
+
+def bridge_gait_table(bridge: BridgeRun) -> dict[str, np.ndarray]:
+    """``gait_cycle_hsi.csv``: the gait-cycle columns for the cycle nearest midspan.
+
+    Forces are those consistent with the bridge response: the rigid-ground
+    part plus the pedestrian's inertia on the deck, m_p a_g (a_g produced).
+    """
+    c = bridge.coupled
+    per = c.problem.settings.grid_points
+    k = midspan_cycle(bridge)
+    ev = c.problem.evaluate(c.solution.coeffs)
+    table = gait_table(c.problem, ev, slice(k * per, (k + 1) * per))
+    shift = c.problem.walker.total_mass_kg * (c.a_g_produced_m_s2 - c.a_g_used_m_s2)
+    rows = slice(k * per, (k + 1) * per)
+    for side in SIDES:
+        suffix = "" if side == "l" else "_r"
+        share = c.problem.schedules[side].vertical_share[rows]
+        table[f"grf_vertical_N{suffix}"] = table[f"grf_vertical_N{suffix}"] + share * shift[rows]
+    table["grf_total_vertical_N"] = table["grf_total_vertical_N"] + shift[rows]
+    return table
+
+
+def crossing_table(rigid: RigidRun, bridge: BridgeRun) -> dict[str, np.ndarray]:
+    """``crossing.csv``: time series over the whole crossing and the free vibration after it.
+
+    Columns ``t_s``; ``x_load_l_m``, ``x_load_r_m`` (deck x of each foot's
+    centre of pressure, empty when the foot is unloaded or off the span);
+    ``force_l_N``, ``force_r_N``, ``force_total_N`` (vertical ground reaction
+    on the bridge, consistent with its response); ``force_total_rigid_N``
+    (the rigid-ground optimum at the same time); ``contact_acceleration_m_s2``
+    (a_g, eq. 14) and ``contact_displacement_m`` (share-weighted under the
+    feet); ``midspan_displacement_m``, ``midspan_acceleration_m_s2``. Deck
+    motion positive up.
+    """
+    c = bridge.coupled
+    response, loads = c.response, c.loads
+    n_load = loads.t_s.size
+    n = response.t_s.size
+    nan = np.full(n, np.nan)
+    span = response.beam.length_m
+    mass = c.problem.walker.total_mass_kg
+    at = response.at_loads(loads)
+    shares = loads.mass_shares
+    fz = loads.force_down_n.sum(axis=1) + (mass * c.a_g_produced_m_s2
+                                           if loads.carried_mass_kg > 0 else 0.0)
+    table: dict[str, np.ndarray] = {"t_s": response.t_s}
+    for i, side in enumerate(SIDES):
+        x = nan.copy()
+        on = (shares[:, i] > 0) & (loads.x_m[:, i] >= 0) & (loads.x_m[:, i] <= span)
+        x[:n_load][on] = loads.x_m[on, i]
+        table[f"x_load_{side}_m"] = x
+        f = nan.copy()
+        f[:n_load] = shares[:, i] * fz
+        table[f"force_{side}_N"] = f
+    total = nan.copy()
+    total[:n_load] = fz
+    table["force_total_N"] = total
+    rigid_fz = rigid.problem.evaluate(rigid.solution.coeffs).wrench[1].val
+    r = nan.copy()
+    r[:n_load] = np.resize(rigid_fz, n_load)
+    table["force_total_rigid_N"] = r
+    a_g = np.zeros(n)
+    a_g[:n_load] = at.contact_acceleration_m_s2
+    d_g = np.zeros(n)
+    d_g[:n_load] = np.sum(shares * at.displacement_m, axis=1)
+    table["contact_acceleration_m_s2"] = a_g
+    table["contact_displacement_m"] = d_g
+    table["midspan_displacement_m"] = response.displacement_m(0.5 * span)
+    table["midspan_acceleration_m_s2"] = response.acceleration_m_s2(0.5 * span)
+    return table
+
+
+def _finite(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def rigid_summary(rigid: RigidRun) -> dict[str, object]:
+    """The ``rigid`` object of ``summary.json``."""
+    s = rigid.solution
+    ev = rigid.problem.evaluate(s.coeffs)
+    weight = rigid.problem.weight_n
+    peak = float(np.max(ev.wrench[1].val))
+    peak_foot = float(max(np.max(ev.foot_fz[side].val) for side in SIDES))
+    return {
+        "converged": s.converged,
+        "message": s.message,
+        "iterations": s.iterations,
+        "wall_time_s": s.wall_time_s,
+        "energy_J": s.energy_j,
+        "energy_J_per_kg": s.energy_j / rigid.walker.total_mass_kg,
+        "energy_J_fine_grid": rigid.fine_energy_j,
+        "max_constraint_violation": s.max_violation,
+        "max_constraint_violation_fine_grid": rigid.fine_max_violation,
+        "kkt_residual": _finite(s.kkt_residual),
+        "violations_by_constraint": s.violations,
+        "peak_vertical_grf_N": peak,
+        "peak_vertical_grf_body_weights": peak / weight,
+        "peak_foot_vertical_grf_N": peak_foot,
+    }
+
+
+def bridge_summary(rigid: RigidRun, bridge: BridgeRun) -> dict[str, object]:
+    """The ``hsi`` object of ``summary.json``."""
+    c = bridge.coupled
+    table = crossing_table(rigid, bridge)
+    on_span = ~np.isnan(table["force_total_N"])
+    peak = float(np.nanmax(table["force_total_N"][on_span]))
+    rigid_peak = float(np.max(rigid.problem.evaluate(rigid.solution.coeffs).wrench[1].val))
+    cycle = bridge_gait_table(bridge)
+    mid = midspan_cycle(bridge)
+    span = c.response.beam.length_m
+    no_int = bridge.no_interaction
+    return {
+        "converged": c.converged,
+        "message": c.message,
+        "energy_J": float(np.mean(c.energy_by_cycle_j[: c.plan.cycles_on_span])),
+        "energy_by_cycle_J": c.energy_by_cycle_j.tolist(),
+        "cycles_on_span": c.plan.cycles_on_span,
+        "cycles_simulated": c.plan.cycles,
+        "midspan_cycle": mid,
+        "peak_vertical_grf_N": peak,
+        "peak_vertical_grf_change_rel": peak / rigid_peak - 1.0,
+        "peak_vertical_grf_midspan_cycle_N": float(np.max(cycle["grf_total_vertical_N"])),
+        "peak_contact_acceleration_m_s2": float(np.max(np.abs(table["contact_acceleration_m_s2"]))),
+        "peak_contact_displacement_m": float(np.max(np.abs(table["contact_displacement_m"]))),
+        "peak_midspan_displacement_m": float(np.max(np.abs(table["midspan_displacement_m"]))),
+        "peak_midspan_acceleration_m_s2": float(
+            np.max(np.abs(table["midspan_acceleration_m_s2"]))),
+        "self_consistency_residual": c.residual,
+        "self_consistency_tolerance": None,
+        "coupling_history": c.history,
+        "gait_iterations": c.solution.iterations,
+        "max_constraint_violation": c.solution.max_violation,
+        "no_interaction": {
+            "description": "rigid-ground gait forces as moving loads, no pedestrian mass",
+            "peak_midspan_displacement_m": float(np.max(np.abs(no_int.displacement_m(span / 2)))),
+            "peak_midspan_acceleration_m_s2": float(
+                np.max(np.abs(no_int.acceleration_m_s2(span / 2)))),
+        },
+    }
+
+
+def serviceability(bridge: BridgeRun) -> Verdict:
+    """Comfort verdict of the midspan acceleration over the crossing."""
+    r = bridge.coupled.response
+    return verdict(r.t_s, r.acceleration_m_s2(0.5 * r.beam.length_m))
+
+
+def summary(scenario: Scenario, rigid: RigidRun, bridge: BridgeRun | None,
+            wall_time_s: float) -> dict[str, object]:
+    """Everything ``summary.json`` holds."""
+    iterations = rigid.solution.iterations
+    out: dict[str, object] = {
+        "converged": rigid.converged and (bridge is None or bridge.converged),
+        "iterations": iterations,
+        "wall_time_s": wall_time_s,
+        "scenario": scenario.source,
+        "model": {
+            "walker": rigid.walker.source,
+            "mass_kg": rigid.walker.total_mass_kg,
+            "gait": scenario.gait.__dict__,
+            "contact": {k: v for k, v in scenario.problem.__dict__.items()
+                        if k != "joint_limits_rad"},
+            "joint_limits_rad": {k: list(v) for k, v in rigid.problem.joint_limits_rad.items()},
+            "solver": scenario.solver.__dict__,
+            "stride_m": scenario.gait.stride_m,
+            "cycle_s": scenario.gait.cycle_s,
+        },
+        "rigid": rigid_summary(rigid),
+    }
+    if bridge is not None:
+        hsi = bridge_summary(rigid, bridge)
+        hsi["self_consistency_tolerance"] = scenario.coupling.tolerance
+        out["iterations"] = iterations + sum(
+            int(h["gait_iterations"]) for h in bridge.coupled.history)
+        out["hsi"] = hsi
+        beam = bridge.coupled.response.beam
+        out["bridge"] = {
+            "length_m": beam.length_m,
+            "mass_per_length_kg_m": beam.mass_per_length_kg_m,
+            "frequencies_hz": list(beam.frequencies_hz),
+            "damping_ratios": list(beam.damping_ratios),
+            "modal_masses_kg": beam.modal_masses_kg.tolist(),
+            "pedestrian_mass_on_deck": scenario.bridge.pedestrian_mass,
+            "integrator": scenario.bridge.integrator,
+        }
+        out["serviceability"] = serviceability(bridge).to_dict()
+    return out
+
+
+def coefficients_document(rigid: RigidRun, bridge: BridgeRun | None) -> dict[str, object]:
+    """``coefficients.json``: the optimal Fourier coefficients and what they mean."""
+    basis = rigid.problem.basis
+    doc: dict[str, object] = {
+        "meaning": (
+            "theta(t) = a0 + sum_n a_n cos(n w t) + b_n sin(n w t), w = 2 pi / cycle_s, t from "
+            "left heel strike. Series: base_x (hip x minus V t, m), base_z (hip height, m), "
+            "hat/thigh/shank/foot absolute angles about +y (rad; + pitches the segment's "
+            "top forward / swings a hanging segment's end backward). Right-leg series marked "
+            "same_as are the left ones half a cycle later."),
+        "cycle_s": rigid.problem.gait.cycle_s,
+        "speed_m_s": rigid.problem.gait.speed_m_s,
+        "rigid": basis.describe(rigid.solution.coeffs),
+        "rigid_vector": rigid.solution.coeffs.tolist(),
+    }
+    if bridge is not None:
+        doc["hsi"] = basis.describe(bridge.coupled.solution.coeffs)
+        doc["hsi_vector"] = bridge.coupled.solution.coeffs.tolist()
+    return doc
+
+
+def write_outputs(out_dir: str | Path, scenario: Scenario, rigid: RigidRun,
+                  bridge: BridgeRun | None = None, wall_time_s: float | None = None,
+                  figures: bool = True) -> dict[str, Path]:
+    """Write summary.json, the CSV tables, coefficients.json and the figures."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    files: dict[str, Path] = {}
+    rigid_table = rigid.table()
+    files["gait_cycle"] = write_csv(out / "gait_cycle.csv", rigid_table)
+    hsi_table = crossing = None
+    if bridge is not None:
+        hsi_table = bridge_gait_table(bridge)
+        crossing = crossing_table(rigid, bridge)
+        files["gait_cycle_hsi"] = write_csv(out / "gait_cycle_hsi.csv", hsi_table)
+        files["crossing"] = write_csv(out / "crossing.csv", crossing)
+    files["coefficients"] = out / "coefficients.json"
+    files["coefficients"].write_text(json.dumps(coefficients_document(rigid, bridge), indent=2))
+    if figures:
+        from .plots import plot_all
+        from .winter import winter_gait
+
+        stick = stick_figure_data(rigid.problem, rigid.problem.evaluate(rigid.solution.coeffs))
+        files.update(plot_all(out, rigid_table, hsi=hsi_table, crossing=crossing, stick=stick,
+                              winter=winter_gait(), body_weight_n=rigid.problem.weight_n,
+                              span_m=scenario.bridge.length_m if bridge else None))
+    wall = (wall_time_s or 0.0) + (time.perf_counter() - start)
+    files["summary"] = out / "summary.json"
+    files["summary"].write_text(json.dumps(summary(scenario, rigid, bridge, wall), indent=2,
+                                           default=_json_default))
+    return files
+
+
+def _json_default(obj: object) -> object:
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, (np.floating, np.integer, np.bool_)):
+        return obj.item()
+    if isinstance(obj, tuple):
+        return list(obj)
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")

@@ -1,0 +1,208 @@
+"""Figures (hsi_pin.plots): valid, deterministic PNG files from small synthetic tables."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib.image
+import numpy as np
+import pytest
+
+from hsi_pin.errors import HsiPinError
+from hsi_pin.plots import (
+    FILE_NAMES,
+    plot_all,
+    plot_bridge_response,
+    plot_grf,
+    plot_joint_angles,
+    plot_stick_figure,
+)
+from hsi_pin.winter import winter_gait
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+WEIGHT_N = 784.8
+CYCLE_S = 1.0
+SPAN_M = 12.0
+
+
+def foot_force(phase: np.ndarray) -> np.ndarray:
+    """A two-hump vertical force over a 0–60 % stance, zero in swing, N."""
+    stance = np.mod(phase, 1.0) / 0.6
+    return np.where(stance < 1.0,
+                    WEIGHT_N * (0.9 * np.sin(np.pi * stance) + 0.25 * np.sin(3 * np.pi * stance)),
+                    0.0)
+
+
+def gait(n: int = 40, shift_deg: float = 0.0, t0_s: float = 0.0) -> dict[str, np.ndarray]:
+    """A synthetic gait table of one cycle (the gait_table columns the plots use)."""
+    phase = np.arange(n) / n
+    w = 2 * np.pi * phase
+    table = {"phase": phase, "t_s": t0_s + CYCLE_S * phase}
+    for suffix, lag in (("", 0.0), ("_r", 0.5)):
+        table[f"hip_deg{suffix}"] = 20 * np.cos(w - 2 * np.pi * lag) + shift_deg
+        table[f"knee_deg{suffix}"] = 30 - 28 * np.cos(2 * (w - 2 * np.pi * lag)) + shift_deg
+        table[f"ankle_deg{suffix}"] = 10 * np.sin(w - 2 * np.pi * lag) + shift_deg
+        table[f"grf_vertical_N{suffix}"] = foot_force(phase - lag)
+        table[f"grf_horizontal_N{suffix}"] = 0.1 * foot_force(phase - lag)
+        table[f"cop_x_m{suffix}"] = np.where(foot_force(phase - lag) > 0, 0.1, np.nan)
+    table["grf_total_vertical_N"] = table["grf_vertical_N"] + table["grf_vertical_N_r"]
+    return table
+
+
+def crossing(dt_s: float = 0.02, walk_s: float = 4.0, free_s: float = 1.5
+             ) -> dict[str, np.ndarray]:
+    """A synthetic crossing: resonant sinusoids, load columns NaN after the walker left."""
+    t = np.arange(0.0, walk_s + free_s, dt_s)
+    on = t < walk_s
+    envelope = np.where(on, t / walk_s, np.exp(-(t - walk_s)))
+    w = 2 * np.pi * 2.0
+    x = SPAN_M * t / walk_s
+
+    def loads(a: np.ndarray) -> np.ndarray:
+        return np.where(on, a, np.nan)
+
+    f_l, f_r = foot_force(t / CYCLE_S), foot_force(t / CYCLE_S - 0.5)
+    return {
+        "t_s": t,
+        "x_load_l_m": loads(x + 0.2),
+        "x_load_r_m": loads(x - 0.2),
+        "force_l_N": loads(f_l),
+        "force_r_N": loads(f_r),
+        "force_total_N": loads(f_l + f_r),
+        "force_total_rigid_N": loads(1.02 * (f_l + f_r)),
+        "contact_acceleration_m_s2": loads(1.4 * envelope * np.sin(w * t)),
+        "contact_displacement_m": loads(-1.4 / w**2 * envelope * np.sin(w * t) - 0.002),
+        "midspan_displacement_m": -1.6 / w**2 * envelope * np.sin(w * t) - 0.002 * on,
+        "midspan_acceleration_m_s2": 1.6 * envelope * np.sin(w * t),
+    }
+
+
+def stick(n: int = 16) -> dict[str, np.ndarray]:
+    """Synthetic stick data: a walker striding forward, feet alternately loaded."""
+    phase = np.arange(n) / n
+    w = 2 * np.pi * phase
+    hip = np.stack([1.5 * phase, 0.9 + 0.02 * np.cos(2 * w)], axis=1)
+    out = {"hip": hip, "hat_com": hip + np.array([0.02, 0.626 * 0.55])}
+    for side, lag in (("l", 0.0), ("r", np.pi)):
+        swing = 0.3 * np.sin(w - lag)
+        knee = hip + np.stack([0.5 * swing, np.full(n, -0.45)], axis=1)
+        ankle = hip + np.stack([swing, np.full(n, -0.82)], axis=1)
+        out[f"knee_{side}"] = knee
+        out[f"ankle_{side}"] = ankle
+        out[f"heel_{side}"] = ankle + np.array([-0.05, -0.08])
+        out[f"toe_{side}"] = ankle + np.array([0.15, -0.08])
+        fz = foot_force(phase - (0.0 if side == "l" else 0.5))
+        out[f"cop_{side}"] = np.where(fz > 0, ankle[:, 0] + 0.05, np.nan)
+        out[f"grf_{side}"] = np.stack([0.1 * fz, fz], axis=1)
+    return out
+
+
+def assert_png(path: Path) -> None:
+    data = path.read_bytes()
+    assert data[:8] == PNG_SIGNATURE
+    # no software/version text chunk: files depend on the data only
+    assert b"Matplotlib" not in data and b"matplotlib" not in data
+    image = matplotlib.image.imread(path)
+    assert image.ndim == 3 and image.shape[0] > 200 and image.shape[1] > 200
+    # not a blank canvas
+    assert float(np.ptp(image[..., :3])) > 0.5
+
+
+def test_joint_angles_png(tmp_path: Path) -> None:
+    out = plot_joint_angles(tmp_path / "ja.png", gait(), gait(shift_deg=3.0), winter_gait())
+    assert out == tmp_path / "ja.png"
+    assert_png(out)
+
+
+def test_joint_angles_rigid_only(tmp_path: Path) -> None:
+    assert_png(plot_joint_angles(tmp_path / "ja.png", gait()))
+
+
+def test_grf_png(tmp_path: Path) -> None:
+    out = plot_grf(tmp_path / "grf.png", crossing(), gait(), gait(t0_s=2.0),
+                   body_weight_n=WEIGHT_N, winter=winter_gait())
+    assert_png(out)
+
+
+def test_bridge_response_png(tmp_path: Path) -> None:
+    assert_png(plot_bridge_response(tmp_path / "br.png", crossing(), span_m=SPAN_M))
+
+
+def test_bridge_response_quiet_deck(tmp_path: Path) -> None:
+    # tiny accelerations and no load columns: the comfort bands still frame the axis
+    table = {k: v for k, v in crossing().items() if not k.startswith(("x_load", "force"))}
+    for key in ("contact_acceleration_m_s2", "midspan_acceleration_m_s2"):
+        table[key] = 1e-3 * table[key]
+    assert_png(plot_bridge_response(tmp_path / "br.png", table))
+
+
+def test_stick_figure_png(tmp_path: Path) -> None:
+    assert_png(plot_stick_figure(tmp_path / "stick.png", stick(), n_frames=6, title="synthetic"))
+
+
+@pytest.mark.parametrize(
+    ("call", "table", "column"),
+    [
+        (lambda p, g, c, s: plot_joint_angles(p, {k: v for k, v in g.items()
+                                                  if k != "knee_deg"}), "rigid", "knee_deg"),
+        (lambda p, g, c, s: plot_joint_angles(p, g, {"phase": g["phase"]}), "hsi", "hip_deg"),
+        (lambda p, g, c, s: plot_grf(p, {k: v for k, v in c.items() if k != "force_r_N"},
+                                     g, g), "crossing", "force_r_N"),
+        (lambda p, g, c, s: plot_grf(p, c, g, {"phase": g["phase"]}), "hsi", "grf_vertical_N"),
+        (lambda p, g, c, s: plot_bridge_response(
+            p, {k: v for k, v in c.items() if k != "midspan_acceleration_m_s2"}),
+         "crossing", "midspan_acceleration_m_s2"),
+        (lambda p, g, c, s: plot_stick_figure(p, {k: v for k, v in s.items() if k != "toe_r"}),
+         "stick", "toe_r"),
+    ],
+)
+def test_missing_column_names_table_and_column(tmp_path: Path, call, table: str,
+                                               column: str) -> None:
+    path = tmp_path / "x.png"
+    with pytest.raises(HsiPinError, match=rf"table '{table}' has no column '{column}'"):
+        call(path, gait(), crossing(), stick())
+    assert not path.exists()
+
+
+def test_missing_column_is_a_value_error(tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="knee_deg"):
+        plot_joint_angles(tmp_path / "x.png", {"phase": np.zeros(3), "hip_deg": np.zeros(3),
+                                               "ankle_deg": np.zeros(3)})
+
+
+def test_bad_shapes_rejected(tmp_path: Path) -> None:
+    bad = gait()
+    bad["knee_deg"] = bad["knee_deg"][:-1]
+    with pytest.raises(HsiPinError, match="different lengths"):
+        plot_joint_angles(tmp_path / "x.png", bad)
+    data = stick()
+    data["hip"] = data["hip"][:, 0]
+    with pytest.raises(HsiPinError, match="'hip' has shape"):
+        plot_stick_figure(tmp_path / "x.png", data)
+
+
+def test_plot_all_writes_the_expected_set(tmp_path: Path) -> None:
+    out = plot_all(tmp_path / "figs", gait(), gait(t0_s=2.0), crossing(), stick(),
+                   winter_gait(), WEIGHT_N, SPAN_M)
+    assert set(out) == set(FILE_NAMES)
+    for key, path in out.items():
+        assert path == tmp_path / "figs" / FILE_NAMES[key]
+        assert_png(path)
+    assert sorted(p.name for p in (tmp_path / "figs").iterdir()) == sorted(FILE_NAMES.values())
+
+
+def test_plot_all_only_what_is_given(tmp_path: Path) -> None:
+    assert set(plot_all(tmp_path, gait())) == {"joint_angles"}
+    # grf needs the bridge cycle as well as the crossing
+    assert set(plot_all(tmp_path / "b", gait(), crossing=crossing())) == {
+        "joint_angles", "bridge_response"}
+
+
+def test_deterministic_bytes(tmp_path: Path) -> None:
+    for name, draw in (
+        ("grf", lambda p: plot_grf(p, crossing(), gait(), gait(t0_s=2.0),
+                                   body_weight_n=WEIGHT_N)),
+        ("stick", lambda p: plot_stick_figure(p, stick(), n_frames=4)),
+    ):
+        first, second = draw(tmp_path / f"{name}_1.png"), draw(tmp_path / f"{name}_2.png")
+        assert first.read_bytes() == second.read_bytes()
