@@ -1,0 +1,502 @@
+"""The gait problem (:mod:`hsi_pin.problem`): derivatives, the wrench split, energy, constraints.
+
+Every quantity is checked against an independent route: finite differences
+for the exact derivatives, Pinocchio's RNEA with external forces
+(:func:`hsi_pin.dynamics.joint_torques`) and the hand-derived Newton–Euler
+path for the torques, the walker's own kinematics for the constraint rows.
+
+Tolerances, and why
+-------------------
+* Derivatives: central differences with step h_i = 1e-7 · max(1, |c_i|).
+  Truncation h²/6 · f''' is largest for the objective, whose smoothing
+  sqrt(p² + ε²) (ε = 1 W) has curvature 1/ε while the powers p change by
+  ~1e3 W per unit coefficient; measured 7e-5, 7e-7, 7e-9 of ‖∇f‖∞ at
+  h = 1e-5, 1e-6, 1e-7 (the h² scaling shows that it is truncation, not a
+  wrong term, which would not shrink with h). Rounding ε |g| / h is ~3e-9 of
+  a Jacobian row's scale. Checked at 1e-6 relative: ‖∇f‖∞ for the gradient,
+  max(1, ‖row‖∞) per Jacobian row (rows are in m, rad, body weights). A
+  missing term (e.g. dropping d(CoP)/dq) is ≥ 1e-3.
+* Split and torques: algebraic identities evaluated in double precision
+  with forces up to ~4e3 N and moments ~7e3 N m at the random point;
+  measured ≤ 5e-11 absolute. Checked at 1e-9 of the quantity's scale.
+* Energy: the same sums in a different order; 1e-10 relative. The smooth
+  energy exceeds the exact one by at most 6 ε T per cycle (six joints,
+  0 ≤ sqrt(p² + ε²) − |p| ≤ ε at every sample).
+* Cycles: a periodic gait on rigid ground repeats exactly; only the
+  rounding of x ≈ V t (up to 4.5 m) differs; 1e-9 relative.
+* Constraint values: recomputed from Pinocchio/NE kinematics and the
+  contact schedules; 1e-9 in the rows' units (m, rad, body weights).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from hsi_pin import dynamics, newton_euler
+from hsi_pin.anthropometry import GRAVITY_M_S2
+from hsi_pin.contact import contact_points
+from hsi_pin.errors import ScenarioError
+from hsi_pin.gait import SERIES, GaitBasis, GaitParameters
+from hsi_pin.optimise import initial_guess
+from hsi_pin.problem import GaitProblem, ProblemSettings
+from hsi_pin.walker import JOINTS, SIDES, load_walker, planar_body
+
+FD_STEP = 1e-7
+FD_RTOL = 1e-6
+ALGEBRA_RTOL = 1e-9
+
+
+@pytest.fixture(scope="module")
+def walker():
+    return load_walker()
+
+
+@pytest.fixture(scope="module")
+def body(walker):
+    return planar_body(walker)
+
+
+def make_problem(walker, kind: str) -> GaitProblem:
+    """The four problem variants of the derivative and split tests."""
+    if kind == "rigid":
+        return GaitProblem(walker, GaitParameters())
+    if kind == "two_cycles_ag":
+        rng = np.random.default_rng(21)
+        n = 2 * ProblemSettings().grid_points
+        a_g = rng.normal(0.0, 1.5, n)  # m/s², a lively deck
+        return GaitProblem(walker, GaitParameters(), cycles=2,
+                           support_acceleration_m_s2=a_g, costed_cycles=1)
+    if kind == "asymmetric":
+        return GaitProblem(walker, GaitParameters(symmetric=False))
+    if kind == "ren2008":
+        return GaitProblem(walker, GaitParameters(load_sharing="ren2008"))
+    raise ValueError(kind)
+
+
+KINDS = ("rigid", "two_cycles_ag", "asymmetric", "ren2008")
+
+
+@pytest.fixture(scope="module")
+def problems(walker):
+    return {kind: make_problem(walker, kind) for kind in KINDS}
+
+
+def start(problem: GaitProblem, walker) -> np.ndarray:
+    return initial_guess(problem.basis, walker)
+
+
+def perturbed(problem: GaitProblem, walker, seed: int, scale: float) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    x0 = start(problem, walker)
+    return x0 + rng.normal(0.0, scale, x0.size)
+
+
+def sample_points(walker, problem, c: np.ndarray, times: np.ndarray) -> dict[str, np.ndarray]:
+    """World (x, z) of the sole points at arbitrary times, from NE kinematics (not the problem)."""
+    q, _, _ = problem.basis.evaluate(c, times)
+    kin = newton_euler.kinematics(planar_body(walker), q)
+    return {f"{p}_{s}": kin.position(f"{p}_{s}") for s in SIDES for p in ("heel", "toe")}
+
+
+# --------------------------------------------------------------------------
+# exact derivatives
+
+
+@pytest.mark.parametrize("point", ["initial", "perturbed"])
+@pytest.mark.parametrize("kind", KINDS)
+def test_derivatives_match_finite_differences(walker, problems, kind, point):
+    p = problems[kind]
+    c = start(p, walker) if point == "initial" else perturbed(p, walker, 3, 0.02)
+    grad = p.objective_gradient(c).copy()
+    jac = p.constraint_jacobian(c).copy()
+    assert grad.shape == (p.basis.size,)
+    assert jac.shape == (p.constraint_values(c).size, p.basis.size)
+    grad_fd = np.empty_like(grad)
+    jac_fd = np.empty_like(jac)
+    for i in range(c.size):
+        h = FD_STEP * max(1.0, abs(c[i]))
+        cp, cm = c.copy(), c.copy()
+        cp[i] += h
+        cm[i] -= h
+        grad_fd[i] = (p.objective(cp) - p.objective(cm)) / (2 * h)
+        jac_fd[:, i] = (p.constraint_values(cp) - p.constraint_values(cm)) / (2 * h)
+    assert np.abs(grad_fd - grad).max() <= FD_RTOL * np.abs(grad).max()
+    row_scale = np.maximum(1.0, np.abs(jac).max(axis=1))
+    row_error = np.abs(jac_fd - jac).max(axis=1)
+    worst = int(np.argmax(row_error / row_scale))
+    assert row_error[worst] <= FD_RTOL * row_scale[worst], f"row {worst}"
+
+
+# --------------------------------------------------------------------------
+# the split of the whole-body wrench and the joint torques
+
+
+def foot_loads(problem: GaitProblem, ev) -> tuple[np.ndarray, np.ndarray]:
+    """Per-foot forces (N, 2, 2) and their ground points (CoP x, 0); zero force: point at 0."""
+    n = problem.t_s.size
+    force = np.zeros((n, 2, 2))
+    point = np.zeros((n, 2, 2))
+    for i, side in enumerate(SIDES):
+        fz = ev.foot_fz[side].val
+        force[:, i, 0] = ev.foot_fx[side].val
+        force[:, i, 1] = fz
+        point[:, i, 0] = np.divide(ev.cop_moment[side].val, fz, out=np.zeros(n), where=fz != 0)
+    return force, point
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_split_reproduces_whole_body_wrench(walker, body, problems, kind):
+    p = problems[kind]
+    c = perturbed(p, walker, 5, 0.05)
+    ev = p.evaluate(c)
+    fx, fz, m_h = (w.val for w in ev.wrench)
+    qi = walker.q_index
+    # the problem's wrench is the RNEA base rows: the same from both dynamics paths
+    scale = np.abs(np.column_stack([fx, fz])).max()
+    for wrench in (dynamics.base_wrench(walker, ev.q, ev.v, ev.a, p.a_g),
+                   newton_euler.base_wrench(body, ev.q, ev.v, ev.a, p.a_g)):
+        np.testing.assert_allclose(np.column_stack([fx, fz, m_h]), wrench, rtol=0,
+                                   atol=ALGEBRA_RTOL * scale)
+    # forces add up
+    np.testing.assert_allclose(sum(ev.foot_fx[s].val for s in SIDES), fx, rtol=0,
+                               atol=ALGEBRA_RTOL * scale)
+    np.testing.assert_allclose(sum(ev.foot_fz[s].val for s in SIDES), fz, rtol=0,
+                               atol=ALGEBRA_RTOL * scale)
+    # Σ c_i F_iz = −M_O, with M_O moved to the world origin independently
+    base = ev.q[:, [qi["base_x"], qi["base_z"]]]
+    m_o = dynamics.wrench_about(np.column_stack([fx, fz, m_h]), base, np.zeros(2))[:, 2]
+    moment_scale = max(np.abs(m_o).max(), scale)
+    np.testing.assert_allclose(sum(ev.cop_moment[s].val for s in SIDES), -m_o, rtol=0,
+                               atol=ALGEBRA_RTOL * moment_scale)
+    # an unloaded foot carries nothing
+    for side in SIDES:
+        swing = p.schedules[side].swing
+        assert np.all(ev.foot_fz[side].val[swing] == 0.0)
+        assert np.all(ev.foot_fx[side].val[swing] == 0.0)
+        assert np.all(ev.cop_moment[side].val[swing] == 0.0)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_joint_torques_equal_rnea_with_foot_forces(walker, body, problems, kind):
+    """τ = RNEA with the per-foot forces at (CoP, 0); the base residual left vanishes."""
+    p = problems[kind]
+    c = perturbed(p, walker, 6, 0.05)
+    ev = p.evaluate(c)
+    force, point = foot_loads(p, ev)
+    torques = np.column_stack([ev.torques[j].val for j in JOINTS])
+    tau_scale = np.abs(torques).max()
+    wrench_scale = np.abs(np.column_stack([w.val for w in ev.wrench])).max()
+    tau_pin, res_pin = dynamics.joint_torques(walker, ev.q, ev.v, ev.a, force, point, p.a_g)
+    tau_ne, res_ne = newton_euler.joint_torques(body, ev.q, ev.v, ev.a, force, point, p.a_g)
+    for tau, res in ((tau_pin, res_pin), (tau_ne, res_ne)):
+        np.testing.assert_allclose(torques, tau, rtol=0, atol=ALGEBRA_RTOL * tau_scale)
+        np.testing.assert_allclose(res, 0.0, rtol=0, atol=ALGEBRA_RTOL * wrench_scale)
+    # ω is the hsi-sign joint velocity, power τ ω
+    for k, j in enumerate(JOINTS):
+        omega = walker.axis_sign[j] * ev.v[:, walker.q_index[j]]
+        np.testing.assert_allclose(ev.omega[j].val, omega, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(ev.power[j].val, tau_pin[:, k] * omega, rtol=0,
+                                   atol=ALGEBRA_RTOL * tau_scale * np.abs(omega).max())
+
+
+def test_support_acceleration_is_a_gravity_shift(walker):
+    """Fz(a_g) − Fz(0) = m a_g at every sample; Fx unchanged (paper eq. 3)."""
+    gait = GaitParameters()
+    rng = np.random.default_rng(8)
+    a_g = rng.normal(0.0, 2.0, ProblemSettings().grid_points)
+    rigid = GaitProblem(walker, gait)
+    moving = GaitProblem(walker, gait, support_acceleration_m_s2=a_g)
+    c = start(rigid, walker)
+    w0 = [w.val for w in rigid.evaluate(c).wrench]
+    w1 = [w.val for w in moving.evaluate(c).wrench]
+    mass = walker.total_mass_kg
+    np.testing.assert_allclose(w1[0], w0[0], rtol=0, atol=1e-9 * mass * GRAVITY_M_S2)
+    np.testing.assert_allclose(w1[1] - w0[1], mass * a_g, rtol=0,
+                               atol=1e-9 * mass * GRAVITY_M_S2)
+    # the extra vertical force acts at the centre of mass: about the hip it
+    # adds −(x_com − x_hip) m a_g
+    data = walker.create_data()
+    lever = np.array([pin.centerOfMass(walker.model, data, q)[0] for q in rigid.evaluate(c).q])
+    lever -= rigid.evaluate(c).q[:, walker.q_index["base_x"]]
+    np.testing.assert_allclose(w1[2] - w0[2], -lever * mass * a_g, rtol=0,
+                               atol=1e-9 * mass * GRAVITY_M_S2)
+
+
+@pytest.mark.parametrize("kind", ["rigid", "asymmetric"])
+def test_mean_ground_reaction_equals_weight_for_any_periodic_gait(walker, problems, kind):
+    """Periodic motion: no net momentum change over a cycle, so mean Fz = m g and mean Fx = 0.
+
+    The grid mean of a smooth periodic function is its cycle mean up to the
+    aliasing of harmonics ≥ grid_points, negligible for order-5 motions.
+    """
+    p = problems[kind]
+    c = perturbed(p, walker, 9, 0.05)
+    fx, fz, _ = (w.val for w in p.evaluate(c).wrench)
+    assert fz.mean() == pytest.approx(p.weight_n, rel=1e-9)
+    assert abs(fx.mean()) <= 1e-9 * p.weight_n
+
+
+# --------------------------------------------------------------------------
+# energy
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_energy_equals_independent_integral(walker, problems, kind):
+    p = problems[kind]
+    for c in (start(p, walker), perturbed(p, walker, 7, 0.02)):
+        ev = p.evaluate(c)
+        force, point = foot_loads(p, ev)
+        tau, _ = dynamics.joint_torques(walker, ev.q, ev.v, ev.a, force, point, p.a_g)
+        omega = np.column_stack([walker.axis_sign[j] * ev.v[:, walker.q_index[j]]
+                                 for j in JOINTS])
+        power = np.abs(tau * omega).sum(axis=1)
+        costed = p.t_s < p.costed_cycles * p.gait.cycle_s - 1e-9
+        expected = power[costed].sum() * p.dt_s / p.costed_cycles
+        exact = p.energy_per_cycle_j(c)
+        assert exact == pytest.approx(expected, rel=1e-10)
+        by_cycle = p.energy_by_cycle_j(c)
+        assert by_cycle.shape == (p.cycles,)
+        expected_by_cycle = power.reshape(p.cycles, -1).sum(axis=1) * p.dt_s
+        np.testing.assert_allclose(by_cycle, expected_by_cycle, rtol=1e-10)
+        smooth = p.energy_per_cycle_j(c, smooth=True)
+        eps = p.settings.power_smoothing_w
+        assert exact < smooth <= exact + 6 * eps * p.gait.cycle_s * (1 + 1e-12)
+        assert p.objective(c) * p.cost_scale == pytest.approx(smooth, rel=1e-12)
+        assert 0.0 < exact < np.inf
+
+
+@pytest.mark.parametrize("symmetric", [True, False], ids=["sym", "asym"])
+def test_energy_per_cycle_independent_of_cycle_count(walker, symmetric):
+    gait = GaitParameters(symmetric=symmetric)
+    one = GaitProblem(walker, gait)
+    three = GaitProblem(walker, gait, cycles=3)
+    two_of_three = GaitProblem(walker, gait, cycles=3, costed_cycles=2)
+    c = start(one, walker)
+    e1 = one.energy_per_cycle_j(c)
+    assert three.energy_per_cycle_j(c) == pytest.approx(e1, rel=1e-9)
+    assert two_of_three.energy_per_cycle_j(c) == pytest.approx(e1, rel=1e-9)
+    np.testing.assert_allclose(three.energy_by_cycle_j(c), e1, rtol=1e-9)
+    assert three.energy_per_cycle_j(c, smooth=True) == pytest.approx(
+        one.energy_per_cycle_j(c, smooth=True), rel=1e-9)
+    # and the gradient of the mean is the single-cycle one
+    np.testing.assert_allclose(three.objective_gradient(c), one.objective_gradient(c),
+                               rtol=0, atol=1e-9 * np.abs(one.objective_gradient(c)).max())
+
+
+def test_symmetric_problem_equals_asymmetric_with_mirrored_coefficients(walker):
+    """The symmetric reduction (left rows only) loses nothing: same energy, right rows = left.
+
+    The symmetric motion is re-expressed in the asymmetric basis (every
+    series fitted on a uniform grid, exact for trigonometric polynomials of
+    this order) and the asymmetric problem, which imposes both feet's rows,
+    is evaluated on it.
+    """
+    sym = GaitProblem(walker, GaitParameters())
+    asym = GaitProblem(walker, GaitParameters(symmetric=False))
+    c_sym = perturbed(sym, walker, 12, 0.01)
+    t = np.arange(64) * sym.gait.cycle_s / 64
+    c_asym = np.zeros(asym.basis.size)
+    for name in SERIES:
+        sl = asym.basis.layout[name][0]
+        values = sym.basis.series_matrix(name, t, 0) @ c_sym
+        c_asym[sl] = asym.basis.fit(name, t, values)
+    q_sym, _, _ = sym.basis.evaluate(c_sym, sym.t_s)
+    q_asym, _, _ = asym.basis.evaluate(c_asym, asym.t_s)
+    np.testing.assert_allclose(q_asym, q_sym, rtol=0, atol=1e-12)
+    assert asym.energy_per_cycle_j(c_asym) == pytest.approx(sym.energy_per_cycle_j(c_sym),
+                                                            rel=1e-10)
+    v_sym = sym.violations_by_block(c_sym)
+    v_asym = asym.violations_by_block(c_asym)
+    assert any(v > 1e-4 for v in v_sym.values())  # a point with something to compare
+    for name, value in v_sym.items():
+        assert v_asym[name] == pytest.approx(value, abs=1e-9), name
+        mirrored = name.replace("_l ", "_r ").replace(" l ", " r ")
+        assert mirrored != name or "GRF" in name
+        assert v_asym[mirrored] == pytest.approx(value, abs=1e-9), mirrored
+
+
+# --------------------------------------------------------------------------
+# constraint families
+
+
+GRF = "vertical GRF non-negative"
+EXPECTED_BLOCKS = (
+    [f"{k}_l {b} limit" for k in ("hip", "knee", "ankle") for b in ("above lower", "below upper")]
+    + [f"{p}_l {what}" for p in ("heel", "toe")
+       for what in ("above ground", "within contact band", "swing clearance",
+                    "no forward slip", "no backward slip")]
+    + [f"friction l {d}" for d in ("forward", "backward")]
+    + ["CoP l behind front of patch", "CoP l ahead of back of patch"]
+)
+
+
+def test_constraint_blocks_present(walker, problems):
+    p = problems["rigid"]
+    c = start(p, walker)
+    blocks = p.violations_by_block(c)
+    assert set(EXPECTED_BLOCKS) <= set(blocks)
+    assert p.max_violation(c) == pytest.approx(max(blocks.values()), abs=0)
+    g = p.constraint_values(c)
+    assert p.constraint_jacobian(c).shape == (g.size, p.basis.size)
+    assert p.max_violation(c) == pytest.approx(max(0.0, -g.min()), abs=0)
+    # asymmetric gait or a moving deck: the right foot's rows too
+    for kind in ("asymmetric", "two_cycles_ag"):
+        names = set(problems[kind].violations_by_block(start(problems[kind], walker)))
+        assert "friction r forward" in names and "CoP r behind front of patch" in names
+    assert "toe_r no forward slip" in problems["asymmetric"].violations_by_block(
+        start(problems["asymmetric"], walker))
+
+
+def independent_violations(walker, p: GaitProblem, c: np.ndarray) -> dict[str, float]:
+    """Largest violation per family, from NE kinematics and dynamics and the schedules."""
+    s = p.settings
+    body = planar_body(walker)
+    q, v, a = p.basis.evaluate(c, p.t_s)
+    first = p.t_s < p.gait.cycle_s - 1e-9
+    bw = p.weight_n
+    out: dict[str, float] = {}
+
+    def worst(rows: np.ndarray) -> float:
+        return float(max(0.0, -rows.min())) if rows.size else 0.0
+
+    model = walker.model
+    for side in p.kinematic_sides:
+        for kind in ("hip", "knee", "ankle"):
+            j = f"{kind}_{side}"
+            i = walker.q_index[j]
+            lo, hi = sorted((walker.axis_sign[j] * model.lowerPositionLimit[i],
+                             walker.axis_sign[j] * model.upperPositionLimit[i]))
+            angle = walker.axis_sign[j] * q[first, i]
+            out[f"{j} above lower limit"] = worst(angle - lo)
+            out[f"{j} below upper limit"] = worst(hi - angle)
+    fx, fz, _ = newton_euler.base_wrench(body, q, v, a, p.a_g).T
+    out["vertical GRF non-negative"] = worst(fz / bw)
+    pts = sample_points(walker, p, c, p.t_s)
+    stride = p.gait.stride_m
+    for side in p.kinematic_sides:
+        sch = p.schedules[side]
+        for point, contact in (("heel", sch.heel_contact), ("toe", sch.toe_contact)):
+            name = f"{point}_{side}"
+            x, z = pts[name][:, 0], pts[name][:, 1]
+            on = contact & first
+            out[f"{name} above ground"] = worst(z[first])
+            out[f"{name} within contact band"] = worst(s.contact_band_m - z[on])
+            out[f"{name} swing clearance"] = worst(z[sch.mid_swing & first] - s.swing_clearance_m)
+            # slip: a stance that began before t = 0 is the one that begins later
+            # in the cycle, one cycle on; measure from its first contact time
+            t_on = p.t_s[on] + np.where(sch.stance_index[on] < 0, p.gait.cycle_s, 0.0)
+            x_on = x[on] + np.where(sch.stance_index[on] < 0, stride, 0.0)
+            x_land = sample_points(walker, p, c, np.array([t_on.min()]))[name][0, 0]
+            slip = x_on - x_land
+            out[f"{name} no forward slip"] = worst(s.contact_band_m - slip)
+            out[f"{name} no backward slip"] = worst(s.contact_band_m + slip)
+    ev = p.evaluate(c)
+    mu = p.gait.friction_coefficient
+    for side in p.kinetic_sides:
+        sch = p.schedules[side]
+        loaded = sch.vertical_share > 0
+        share, share_x = sch.vertical_share[loaded], sch.foreaft_share[loaded]
+        f_iz, f_ix = fz[loaded] * share, fx[loaded] * share_x
+        out[f"friction {side} forward"] = worst((mu * f_iz - f_ix) / (bw * share))
+        out[f"friction {side} backward"] = worst((mu * f_iz + f_ix) / (bw * share))
+        # the patch from the sole points of the phase; the CoP moment c_i F_iz
+        # from the split (itself checked against −M_O and the RNEA above)
+        back, front = contact_points(sch)
+        xb = np.where(back == "heel", pts[f"heel_{side}"][:, 0], pts[f"toe_{side}"][:, 0])
+        xf = np.where(front == "heel", pts[f"heel_{side}"][:, 0], pts[f"toe_{side}"][:, 0])
+        lo, hi = (xb - s.cop_margin_m)[loaded], (xf + s.cop_margin_m)[loaded]
+        c_fz = ev.cop_moment[side].val[loaded] / share  # c_i · Fz
+        out[f"CoP {side} behind front of patch"] = worst((hi * fz[loaded] - c_fz) / bw)
+        out[f"CoP {side} ahead of back of patch"] = worst((c_fz - lo * fz[loaded]) / bw)
+    return out
+
+
+@pytest.mark.parametrize("kind", ["rigid", "two_cycles_ag", "asymmetric"])
+def test_violations_match_independent_recomputation(walker, problems, kind):
+    p = problems[kind]
+    for c in (start(p, walker), perturbed(p, walker, 13, 0.03)):
+        got = p.violations_by_block(c)
+        expected = independent_violations(walker, p, c)
+        # Fz ≥ 0 may have no rows of its own: the two friction rows of a loaded
+        # foot add up to 2 μ Fz / BW, so friction is violated by ≥ μ × the GRF
+        # violation
+        assert set(expected) - set(got) <= {GRF}
+        assert set(got) <= set(expected)
+        for name in got:
+            assert got[name] == pytest.approx(expected[name], abs=1e-9), name
+        friction = max(v for k, v in got.items() if k.startswith("friction"))
+        mu = p.gait.friction_coefficient
+        assert friction >= mu * expected[GRF] - 1e-12
+        assert p.max_violation(c) >= mu * expected[GRF] - 1e-12
+        assert sum(v > 1e-4 for v in expected.values()) >= 5  # non-trivial comparison
+
+
+def test_foot_pushed_below_ground_violates_above_ground_by_5_cm(walker, problems):
+    p = problems["rigid"]
+    c = start(p, walker)
+    bad = c.copy()
+    bad[p.basis.layout["base_z"][0].start] -= 0.05  # the hip-height constant
+    pts = sample_points(walker, p, c, p.t_s)
+    before = p.violations_by_block(c)
+    after = p.violations_by_block(bad)
+    for name in ("heel_l", "toe_l"):
+        lowest = pts[name][:, 1].min()
+        assert after[f"{name} above ground"] == pytest.approx(0.05 - lowest, abs=1e-12)
+        assert before[f"{name} above ground"] == pytest.approx(max(0.0, -lowest), abs=1e-12)
+    # the initial guess keeps the lowest sole point on the ground (a least-
+    # squares fit, a few mm off): the worst point is ~5 cm below, within 5 mm
+    worst = max(after["heel_l above ground"], after["toe_l above ground"])
+    assert worst == pytest.approx(0.05, abs=0.005)
+    assert p.max_violation(bad) >= after["toe_l above ground"]
+
+
+def test_cop_of_loaded_foot_is_on_its_patch_reference(walker, problems):
+    """Single support: the foot's CoP is the whole-body one, −M_O / Fz."""
+    p = problems["rigid"]
+    c = start(p, walker)
+    ev = p.evaluate(c)
+    fx, fz, m_h = (w.val for w in ev.wrench)
+    qi = walker.q_index
+    m_o = m_h + ev.q[:, qi["base_z"]] * fx - ev.q[:, qi["base_x"]] * fz
+    single = p.schedules["l"].stance & p.schedules["r"].swing
+    cop = ev.cop_moment["l"].val[single] / ev.foot_fz["l"].val[single]
+    np.testing.assert_allclose(cop, -m_o[single] / fz[single], rtol=0, atol=1e-9)
+
+
+# --------------------------------------------------------------------------
+# settings
+
+
+@pytest.mark.parametrize(
+    ("key", "value"),
+    [
+        ("grid_points", 99),
+        ("grid_points", 10),
+        ("grid_points", 100.0),
+        ("contact_band_m", -0.001),
+        ("cop_margin_m", float("nan")),
+        ("swing_clearance_m", float("inf")),
+        ("power_smoothing_w", -1.0),
+    ],
+)
+def test_problem_settings_reject_bad_values(key, value):
+    with pytest.raises(ScenarioError, match=key):
+        ProblemSettings(**{key: value})
+
+
+def test_costed_cycles_out_of_range(walker):
+    with pytest.raises(ValueError, match="costed_cycles"):
+        GaitProblem(walker, GaitParameters(), cycles=2, costed_cycles=3)
+    with pytest.raises(ValueError, match="costed_cycles"):
+        GaitProblem(walker, GaitParameters(), cycles=2, costed_cycles=0)
+
+
+def test_grid_and_basis(walker, problems):
+    p = problems["two_cycles_ag"]
+    assert p.dt_s == pytest.approx(p.gait.cycle_s / p.settings.grid_points)
+    np.testing.assert_allclose(p.t_s, np.arange(200) * p.dt_s)
+    assert isinstance(p.basis, GaitBasis)
+    assert set(p.schedules) == set(SIDES)
+    assert p.schedules["l"].stance.shape == p.t_s.shape
