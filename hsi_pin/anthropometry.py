@@ -66,7 +66,8 @@ WINTER_FRACTIONS: dict[str, SegmentFractions] = {
     "hat": SegmentFractions(mass=0.678, length=0.288, com_proximal=0.626, gyration_com=0.496),
     "thigh": SegmentFractions(mass=0.100, length=0.245, com_proximal=0.433, gyration_com=0.323),
     "shank": SegmentFractions(mass=0.0465, length=0.246, com_proximal=0.433, gyration_com=0.302),
-    "foot": SegmentFractions(mass=0.0145, length=float("nan"), com_proximal=0.5, gyration_com=0.475),
+    # foot length: from the heel/toe offsets below (length=nan marks "not tabulated")
+    "foot": SegmentFractions(mass=0.0145, length=math.nan, com_proximal=0.5, gyration_com=0.475),
 }
 
 # Foot landmarks as fractions of body height. Ankle height 0.039 H (Winter

@@ -34,7 +34,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from .walker import BASE_JOINTS, JOINTS, SIDES, Walker
+from .walker import BASE_JOINTS, JOINTS, LINKS, POINTS, SIDES, Walker
 
 
 def _as_samples(name: str, x: np.ndarray, width: int) -> np.ndarray:
@@ -214,3 +214,47 @@ def joint_torques(
     )
     residual = tau[:, [walker.q_index[j] for j in BASE_JOINTS]]
     return torques, residual
+
+
+def kinematics(walker: Walker, q: np.ndarray) -> dict[str, np.ndarray]:
+    """Positions and angles by name over N samples (Pinocchio forward kinematics).
+
+    Returns
+    -------
+    dict
+        ``"<joint>"`` (``hip_l``, ``knee_l``, ``ankle_l``, ... : joint centres)
+        and ``"<point>"`` (``heel_l``, ``toe_l``, ...) → (N, 2) world (x, z), m;
+        ``"com_<link>"`` → (N, 2) segment centre of mass; ``"com"`` → (N, 2)
+        whole-body centre of mass; ``"angle_<link>"`` → (N,) absolute segment
+        angle about +y measured from the zero pose, rad; ``"q_<joint>"`` →
+        (N,) joint angle in hsi_pin's sign (about +y), rad.
+    """
+    model = walker.model
+    q = _as_samples("q", q, model.nq)
+    data = model.createData()
+    n = q.shape[0]
+    out: dict[str, np.ndarray] = {}
+    names = [*JOINTS, *POINTS]
+    for name in names:
+        out[name] = np.empty((n, 2))
+    for link in LINKS:
+        out[f"com_{link}"] = np.empty((n, 2))
+        out[f"angle_{link}"] = np.empty(n)
+    out["com"] = np.empty((n, 2))
+    for k in range(n):
+        pin.forwardKinematics(model, data, q[k])
+        pin.updateFramePlacements(model, data)
+        for jname in JOINTS:
+            out[jname][k] = data.oMi[walker.joint_id[jname]].translation[[0, 2]]
+        for point in POINTS:
+            out[point][k] = data.oMf[walker.frame_id[point]].translation[[0, 2]]
+        for link in LINKS:
+            joint = model.frames[walker.frame_id[link]].parentJoint
+            placement = data.oMi[joint]
+            out[f"com_{link}"][k] = (placement * model.inertias[joint].lever)[[0, 2]]
+            rotation = placement.rotation
+            out[f"angle_{link}"][k] = np.arctan2(rotation[0, 2], rotation[0, 0])
+        out["com"][k] = pin.centerOfMass(model, data, q[k])[[0, 2]]
+    for jname in JOINTS:
+        out[f"q_{jname}"] = walker.axis_sign[jname] * q[:, walker.q_index[jname]]
+    return out

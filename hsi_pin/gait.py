@@ -175,9 +175,8 @@ def fourier_basis(
     return cols
 
 
-SERIES = ("base_x", "base_z", "hat") + tuple(
-    f"{seg}_{side}" for side in SIDES for seg in ("thigh", "shank", "foot")
-)
+SERIES = ("base_x", "base_z", "hat",
+          *(f"{seg}_{side}" for side in SIDES for seg in ("thigh", "shank", "foot")))
 """The trajectories that are Fourier series: base offsets and absolute segment angles."""
 
 
@@ -270,7 +269,7 @@ class GaitBasis:
 
     def fit(self, name: str, t_s: np.ndarray, values: np.ndarray) -> np.ndarray:
         """Least-squares coefficients of one series (its own slice) for sampled values."""
-        sl, n, constant = self.layout[name]
+        _, n, constant = self.layout[name]
         basis = fourier_basis(t_s, self.gait.omega_rad_s, n, constant, 0)
         coef, *_ = np.linalg.lstsq(basis, values, rcond=None)
         return coef
@@ -294,3 +293,32 @@ class GaitBasis:
             entry["b"] = c[1::2].tolist()
             out[name] = entry
         return out
+
+
+def check_walkable(gait: GaitParameters, leg_length_m: float) -> None:
+    """Reject speeds and step lengths the walker cannot walk, before any computation.
+
+    Two limits, both physical: the Froude number V²/(g·l) must stay below 1
+    (above it gravity cannot hold the body on the arc of a stiff stance leg:
+    walking turns into running; humans change gait near 0.5; Alexander 1989,
+    Physiol. Rev. 69:1199), and the step V/f_p must be shorter than √2 leg
+    lengths (longer would need the legs more than 90° apart at double
+    support).
+
+    Raises
+    ------
+    ScenarioError
+        Naming ``gait.speed_m_s`` (and ``gait.pacing_hz``) and the limit.
+    """
+    froude = gait.speed_m_s**2 / (9.81 * leg_length_m)
+    if froude >= 1.0:
+        raise ScenarioError(
+            f"gait.speed_m_s = {gait.speed_m_s!r} cannot be walked by this walker: Froude "
+            f"number V^2/(g l) = {froude:.2f} >= 1 with leg length l = {leg_length_m:.3f} m "
+            f"(walking needs V < {math.sqrt(9.81 * leg_length_m):.2f} m/s)")
+    step = gait.speed_m_s / gait.pacing_hz
+    if step >= math.sqrt(2.0) * leg_length_m:
+        raise ScenarioError(
+            f"gait.speed_m_s = {gait.speed_m_s!r} at gait.pacing_hz = {gait.pacing_hz!r} means "
+            f"steps of {step:.2f} m, beyond sqrt(2) leg lengths "
+            f"({math.sqrt(2.0) * leg_length_m:.2f} m): raise the pacing or lower the speed")

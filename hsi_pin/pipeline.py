@@ -24,6 +24,9 @@ import numpy as np
 
 from .bridge import BeamResponse, MovingLoads
 from .coupling import CoupledResult, bridge_response, solve_coupled
+from .dynamics import kinematics
+from .errors import ScenarioError
+from .gait import check_walkable
 from .optimise import GaitSolution, Progress, initial_guess, optimise_gait, stderr_progress
 from .problem import GaitProblem
 from .results import gait_table, stick_figure_data, write_csv
@@ -33,6 +36,14 @@ from .walker import SIDES, Walker
 
 FINE_GRID_FACTOR = 4
 """The optimum is re-checked on a grid this many times denser (between the nodes)."""
+
+
+def leg_length_m(walker: Walker) -> float:
+    """Hip to sole height in the zero (standing) pose, m."""
+    k = kinematics(walker, np.zeros((1, walker.nq)))
+    hip = 0.5 * (k["hip_l"][0, 1] + k["hip_r"][0, 1])
+    sole = min(k[p][0, 1] for p in ("heel_l", "toe_l", "heel_r", "toe_r"))
+    return float(hip - sole)
 
 
 @dataclass
@@ -69,6 +80,10 @@ class RigidRun:
 def run_rigid(scenario: Scenario, progress: Progress | None = stderr_progress) -> RigidRun:
     """Optimise the gait on rigid ground from Winter's gait."""
     walker = scenario.load_walker()
+    try:
+        check_walkable(scenario.gait, leg_length_m(walker))
+    except ScenarioError as exc:
+        raise ScenarioError(f"{scenario.source}: {exc}") from None
     problem = GaitProblem(walker, scenario.gait, scenario.problem)
     x0 = initial_guess(problem.basis, walker)
     solution = optimise_gait(problem, x0, scenario.solver, progress, stage="rigid gait")

@@ -38,7 +38,7 @@ affine Fourier maps.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
@@ -169,7 +169,6 @@ class Evaluation:
     ref: dict[str, Jet]
     lo: dict[str, Jet]
     hi: dict[str, Jet]
-    extra: dict[str, object] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -468,7 +467,6 @@ class GaitProblem:
         """(name, Jet, mask of samples) for each family of rows, all scaled to be ≥ 0."""
         s = self.settings
         n = self.t_s.size
-        every = np.ones(n, dtype=bool)
         first = self.first_cycle
         walker = self.walker
         nq = walker.nq

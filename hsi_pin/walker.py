@@ -41,7 +41,7 @@ from .errors import ModelError
 SIDES = ("l", "r")
 LEG_SEGMENTS = ("thigh", "shank", "foot")
 LEG_JOINTS = ("hip", "knee", "ankle")
-LINKS = ("hat",) + tuple(f"{s}_{side}" for side in SIDES for s in LEG_SEGMENTS)
+LINKS = ("hat", *(f"{s}_{side}" for side in SIDES for s in LEG_SEGMENTS))
 JOINTS = tuple(f"{j}_{side}" for side in SIDES for j in LEG_JOINTS)
 POINTS = tuple(f"{p}_{side}" for side in SIDES for p in ("heel", "toe"))
 BASE_JOINTS = ("base_x", "base_z", "base_pitch")
@@ -167,7 +167,7 @@ def _parse(urdf: str | os.PathLike, source: str) -> tuple[pin.Model, ET.Element]
     return model, root
 
 
-def _add_base(urdf_model: pin.Model, root_link_frame: int) -> pin.Model:
+def _add_base(urdf_model: pin.Model) -> pin.Model:
     base = pin.Model()
     base.name = urdf_model.name
     j = 0
@@ -178,7 +178,6 @@ def _add_base(urdf_model: pin.Model, root_link_frame: int) -> pin.Model:
     attach = base.addFrame(pin.Frame("base_link", j, 0, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
     # appendModel moves the URDF root link's inertia (held by the universe of
     # the parsed model) onto base_pitch: checked by the total-mass test.
-    del root_link_frame
     return pin.appendModel(base, urdf_model, attach, pin.SE3.Identity())
 
 
@@ -303,7 +302,7 @@ def load_walker(
             raise _fail(source, f"point {user(point)!r} is off the x–z plane "
                         f"(y = {frame.placement.translation[1]:g} m)")
 
-    model = _add_base(urdf_model, root_frame)
+    model = _add_base(urdf_model)
 
     for link in LINKS:
         # The joint's inertia: the link plus any links fixed to it, which is

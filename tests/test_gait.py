@@ -347,3 +347,19 @@ def test_describe_order_one_symmetric_base_x(body):
     entry = basis.describe(np.zeros(basis.size))["base_x"]
     assert "same_as" not in entry
     assert entry["harmonics"] == []
+
+
+@pytest.mark.xfail(
+    reason="BUG hsi_pin/gait.py GaitParameters.__post_init__: the type checks "
+           "`isinstance(value, (int, float))` / `isinstance(self.fourier_order, int)` reject "
+           "NumPy scalars that are not Python-int/float subclasses (np.int64 from a sweep over "
+           "np.arange, np.float32), and the message then misstates the range "
+           "('np.float32(1.5) is outside (0.0, 3.0)'); test numbers.Real / numbers.Integral "
+           "(excluding bool) instead",
+    strict=True,
+)
+@pytest.mark.parametrize(("key", "value"), [("fourier_order", np.int64(5)),
+                                            ("speed_m_s", np.float32(1.5))])
+def test_gait_parameters_accept_numpy_scalars(key, value):
+    g = GaitParameters(**{key: value})
+    assert getattr(g, key) == value

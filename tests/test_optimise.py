@@ -1,0 +1,239 @@
+"""The rigid-ground gait optimisation (:mod:`hsi_pin.optimise`), judged by physics.
+
+The optimum is checked with quantities recomputed outside the problem: the
+ground reaction from the hand-derived Newton–Euler path, sole points from
+its kinematics, joint ranges from the URDF, the load shares from the
+contact schedules.
+
+Tolerances, and why
+-------------------
+* Constraints at the optimum: the solver's feasibility tolerance, 1e-4 in
+  the rows' units (m, rad, body weights BW); forces then hold to 1e-4 BW,
+  a CoP to 1e-4 BW / Fz (≤ 0.3 mm at Fz ≥ 0.3 BW).
+* Between grid nodes (only the nodes are constrained) a sole point of an
+  order-5 motion may dip by about Δt²/8 · |z̈| ≈ 1.25e-5 s² × 50 m/s²
+  ≈ 0.6 mm below its node values: checked at −1 mm on a 20× finer grid.
+* Mean vertical force = m g and mean horizontal force = 0 over a cycle:
+  exact for any periodic motion (no net momentum change); the grid mean of
+  a smooth periodic function differs from the cycle mean only by aliasing of
+  harmonics ≥ 100, ~1e-16 here. Checked at 1e-6 relative to m g.
+* Peak vertical force 1.0–1.6 BW: walking, not running (running > 2 BW);
+  Winter's normal gait peaks at 1.1 BW, and this minimum-energy gait with a
+  rigid 5 mm contact band peaks near 1.5 BW. Loose by design.
+* Determinism: the same arithmetic in the same order; bit-identical.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hsi_pin import newton_euler
+from hsi_pin.contact import contact_points
+from hsi_pin.errors import ScenarioError
+from hsi_pin.gait import GaitParameters
+from hsi_pin.optimise import SolverSettings, initial_guess, optimise_gait
+from hsi_pin.problem import GaitProblem
+from hsi_pin.walker import JOINTS, SIDES, load_walker, planar_body
+
+FEAS = 1e-4
+
+
+@pytest.fixture(scope="module")
+def walker():
+    return load_walker()
+
+
+@pytest.fixture(scope="module")
+def problem(walker):
+    return GaitProblem(walker, GaitParameters())
+
+
+@pytest.fixture(scope="module")
+def x0(problem, walker):
+    return initial_guess(problem.basis, walker)
+
+
+@pytest.fixture(scope="module")
+def solution(problem, x0):
+    return optimise_gait(problem, x0, progress=None)
+
+
+@pytest.fixture(scope="module")
+def optimum(walker, problem, solution):
+    """Independent quantities at the optimum: NE wrench, kinematics, shares."""
+    body = planar_body(walker)
+    c = solution.coeffs
+    q, v, a = problem.basis.evaluate(c, problem.t_s)
+    wrench = newton_euler.base_wrench(body, q, v, a, problem.a_g)
+    kin = newton_euler.kinematics(body, q)
+    return {"q": q, "wrench": wrench, "kin": kin, "body": body}
+
+
+# --------------------------------------------------------------------------
+# the optimisation
+
+
+@pytest.mark.slow
+def test_converges_feasible_and_cheaper(problem, x0, solution):
+    assert solution.converged, solution.message
+    assert solution.max_violation <= FEAS
+    assert problem.max_violation(solution.coeffs) == pytest.approx(solution.max_violation)
+    assert max(solution.violations.values()) == pytest.approx(solution.max_violation)
+    assert math.isfinite(solution.energy_j) and solution.energy_j > 0.0
+    assert solution.energy_j == pytest.approx(problem.energy_per_cycle_j(solution.coeffs))
+    # the initial guess (Winter's angles, infeasible) costs more
+    assert problem.max_violation(x0) > FEAS
+    assert solution.energy_j < problem.energy_per_cycle_j(x0)
+    # of the order of the paper's 201 J and Winter's 163 J per cycle: not a
+    # degenerate (zero-work or thrashing) solution
+    assert 100.0 < solution.energy_j < 1000.0
+    assert solution.iterations >= 1
+    assert [h["iteration"] for h in solution.history] == list(
+        range(1, len(solution.history) + 1))
+
+
+@pytest.mark.slow
+def test_optimum_satisfies_physical_constraints(walker, problem, solution, optimum):
+    c = solution.coeffs
+    fx, fz, _ = optimum["wrench"].T
+    bw = problem.weight_n
+    mu = problem.gait.friction_coefficient
+    # total vertical GRF non-negative everywhere (the ground cannot pull)
+    assert fz.min() >= -FEAS * bw
+    ev = problem.evaluate(c)
+    kin = optimum["kin"]
+    margin = problem.settings.cop_margin_m
+    for side in SIDES:
+        sch = problem.schedules[side]
+        loaded = sch.vertical_share > 0
+        f_iz = fz * sch.vertical_share
+        f_ix = fx * sch.foreaft_share
+        # friction cone per foot
+        assert np.all(np.abs(f_ix[loaded]) <= mu * f_iz[loaded] + FEAS * bw)
+        # the problem's per-foot forces are these
+        np.testing.assert_allclose(ev.foot_fz[side].val, f_iz, rtol=0, atol=1e-9 * bw)
+        np.testing.assert_allclose(ev.foot_fx[side].val, f_ix, rtol=0, atol=1e-9 * bw)
+        # centre of pressure within its patch, patch from the sole points
+        back, front = contact_points(sch)
+        heel, toe = kin.position(f"heel_{side}")[:, 0], kin.position(f"toe_{side}")[:, 0]
+        lo = np.where(back == "heel", heel, toe) - margin
+        hi = np.where(front == "heel", heel, toe) + margin
+        cop = ev.cop_moment[side].val[loaded] / f_iz[loaded]
+        slack = FEAS * bw / fz[loaded]
+        assert np.all(cop >= lo[loaded] - slack)
+        assert np.all(cop <= hi[loaded] + slack)
+    # joint angles within the URDF's limits (both legs, every node)
+    model = walker.model
+    for j in JOINTS:
+        i = walker.q_index[j]
+        assert optimum["q"][:, i].min() >= model.lowerPositionLimit[i] - FEAS
+        assert optimum["q"][:, i].max() <= model.upperPositionLimit[i] + FEAS
+    # heels and toes not below the ground, at the nodes and between them
+    for name in ("heel_l", "toe_l", "heel_r", "toe_r"):
+        assert kin.position(name)[:, 1].min() >= -FEAS
+    fine = np.arange(20 * problem.settings.grid_points) * problem.dt_s / 20
+    q_fine, _, _ = problem.basis.evaluate(c, fine)
+    kin_fine = newton_euler.kinematics(optimum["body"], q_fine)
+    for name in ("heel_l", "toe_l", "heel_r", "toe_r"):
+        assert kin_fine.position(name)[:, 1].min() >= -1e-3
+    # in contact, within the band and not sliding (per node, first cycle)
+    band = problem.settings.contact_band_m
+    for side in SIDES:
+        sch = problem.schedules[side]
+        for point, contact in (("heel", sch.heel_contact), ("toe", sch.toe_contact)):
+            z = kin.position(f"{point}_{side}")[:, 1]
+            assert z[contact].max() <= band + FEAS
+
+
+@pytest.mark.slow
+def test_characteristic_walking_ground_reaction(problem, solution, optimum):
+    fx, fz, _ = optimum["wrench"].T
+    bw = problem.weight_n
+    # exact physics: a periodic gait has no net momentum change per cycle
+    assert fz.mean() == pytest.approx(bw, rel=1e-6)
+    assert abs(fx.mean()) <= 1e-6 * bw
+    # a walk: peak 1.0–1.6 BW
+    assert 1.0 <= fz.max() / bw <= 1.6
+    # vaulting over the stance leg: the vertical force dips below body weight
+    # in single support, the dip in its middle part (Winter: 0.72 BW at mid
+    # stance)
+    g = problem.gait
+    u = np.mod(problem.t_s / g.cycle_s, 0.5)  # phase within a step
+    d = g.double_support_fraction
+    single = u >= d
+    k = np.argmin(np.where(single, fz, np.inf))
+    assert fz[k] < 0.9 * bw
+    assert d + 0.2 * (0.5 - d) <= u[k] <= d + 0.8 * (0.5 - d)
+
+
+@pytest.mark.slow
+def test_optimisation_is_deterministic(problem, x0, solution):
+    again = optimise_gait(problem, x0, progress=None)
+    np.testing.assert_array_equal(again.coeffs, solution.coeffs)
+    assert again.energy_j == solution.energy_j
+    assert again.iterations == solution.iterations
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("screen", [False, True], ids=["all_rows", "screened"])
+def test_warm_start_from_optimum_stays(problem, solution, screen):
+    """Restarting at the optimum (with or without row screening) returns the same optimum."""
+    warm = optimise_gait(problem, solution.coeffs, progress=None, screen=screen)
+    assert warm.converged, warm.message
+    assert warm.max_violation <= FEAS
+    # the optimum is a local minimum: at most the solver's tolerance better
+    assert warm.energy_j == pytest.approx(solution.energy_j, rel=1e-3)
+
+
+def test_unconverged_run_says_so(problem, x0):
+    res = optimise_gait(problem, x0, SolverSettings(max_iterations=1, restarts=0),
+                        progress=None)
+    assert not res.converged
+    assert "not converged" in res.message
+    assert res.max_violation > FEAS
+    assert res.iterations == 1
+    assert np.all(np.isfinite(res.coeffs))
+
+
+def test_progress_lines(problem, x0):
+    lines: list[str] = []
+    optimise_gait(problem, x0, SolverSettings(max_iterations=2, restarts=0),
+                  progress=lines.append, stage="probe")
+    assert lines and all(line.startswith("[probe]") for line in lines)
+
+
+# --------------------------------------------------------------------------
+# settings
+
+
+@pytest.mark.parametrize(
+    ("key", "value"),
+    [
+        ("max_iterations", 0),
+        ("max_iterations", -5),
+        ("max_iterations", 10.0),
+        ("tolerance", 0.0),
+        ("tolerance", -1e-8),
+        ("tolerance", float("nan")),
+        ("feasibility_tolerance", float("inf")),
+        ("feasibility_tolerance", 0.0),
+        ("kkt_tolerance", -1.0),
+        ("kkt_tolerance", "1e-3"),
+        ("restarts", -1),
+        ("restarts", 1.5),
+        ("screening_margin", 0.0),
+    ],
+)
+def test_solver_settings_reject_bad_values(key, value):
+    with pytest.raises(ScenarioError, match=key):
+        SolverSettings(**{key: value})
+
+
+def test_solver_settings_defaults():
+    s = SolverSettings()
+    assert s.max_iterations >= 100
+    assert s.feasibility_tolerance == pytest.approx(1e-4)
+    assert 0 < s.tolerance < 1e-4

@@ -1,0 +1,113 @@
+"""Serviceability verdicts (hsi_pin.serviceability): comfort classes, EN 1990 limit, running RMS."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from hsi_pin.serviceability import (
+    COMFORT_CLASSES,
+    EN1990_VERTICAL_LIMIT_M_S2,
+    SETRA_PACING_RISK_HZ,
+    Verdict,
+    comfort_class,
+    running_rms,
+    verdict,
+)
+
+
+@pytest.mark.parametrize(
+    ("peak", "expected"),
+    [
+        (0.0, "CL1"),
+        (0.49, "CL1"),
+        (0.4999999, "CL1"),
+        (0.5, "CL2"),  # Sétra/HiVoSS: CL1 is "< 0.5", so 0.5 itself is CL2
+        (0.99, "CL2"),
+        (1.0, "CL3"),
+        (2.49, "CL3"),
+        (2.5, "CL4"),
+        (10.0, "CL4"),
+    ],
+)
+def test_comfort_class_boundaries(peak: float, expected: str) -> None:
+    assert comfort_class(peak)[0] == expected
+
+
+@pytest.mark.parametrize("peak", [0.3, 0.7, 1.5, 3.0])
+def test_comfort_class_uses_magnitude(peak: float) -> None:
+    """A downward peak is classed like an upward one."""
+    assert comfort_class(-peak) == comfort_class(peak)
+
+
+def test_comfort_class_descriptions() -> None:
+    assert comfort_class(0.1) == ("CL1", "maximum comfort")
+    assert comfort_class(0.7) == ("CL2", "mean comfort")
+    assert comfort_class(2.0) == ("CL3", "minimum comfort")
+    assert comfort_class(4.0) == ("CL4", "unacceptable discomfort")
+    bounds = [b for b, _, _ in COMFORT_CLASSES]
+    assert bounds == [0.5, 1.0, 2.5, math.inf]
+
+
+def test_code_constants() -> None:
+    assert EN1990_VERTICAL_LIMIT_M_S2 == 0.7  # EN 1990 A2.4.3.2, vertical
+    assert SETRA_PACING_RISK_HZ == (1.7, 2.1)
+
+
+@pytest.mark.parametrize("frequency_hz", [2.0, 3.0, 8.0])
+@pytest.mark.parametrize("amplitude", [0.1, 1.7])
+def test_running_rms_of_a_sine(frequency_hz: float, amplitude: float) -> None:
+    """RMS of A sin over a window spanning whole periods is A/√2.
+
+    The 1 s window holds an integer number of periods of these sines, so the
+    discrete mean of sin² over it is 1/2 up to round-off; 1e-3 (relative)
+    leaves room for the one-sample asymmetry of an even-width centred window.
+    Only the interior is checked: within half a window of the ends the
+    window is zero-padded.
+    """
+    dt = 1e-3
+    t = np.arange(0.0, 6.0, dt)
+    rms = running_rms(t, amplitude * np.sin(2 * np.pi * frequency_hz * t), window_s=1.0)
+    interior = (t > 0.6) & (t < t[-1] - 0.6)
+    np.testing.assert_allclose(rms[interior], amplitude / math.sqrt(2), rtol=1e-3)
+    assert np.all(rms <= amplitude / math.sqrt(2) * (1 + 1e-3))  # the padded ends are lower
+
+
+def test_running_rms_of_a_constant() -> None:
+    t = np.linspace(0.0, 4.0, 401)
+    rms = running_rms(t, np.full(t.size, -0.3))
+    interior = (t > 0.6) & (t < 3.4)
+    np.testing.assert_allclose(rms[interior], 0.3, rtol=1e-12)
+
+
+def test_verdict_fields() -> None:
+    t = np.arange(0.0, 5.0, 1e-3)
+    a = 0.6 * np.sin(2 * np.pi * 2.0 * t)  # a sample falls on every crest
+    v = verdict(t, a)
+    assert v.peak_acceleration_m_s2 == pytest.approx(0.6, rel=1e-9)
+    assert v.max_rms_1s_m_s2 == pytest.approx(0.6 / math.sqrt(2), rel=1e-3)
+    assert v.comfort_class == "CL2"
+    assert v.comfort_description == "mean comfort"
+    assert v.en1990_limit_m_s2 == 0.7
+    assert v.en1990_ok is True
+    d = v.to_dict()
+    assert set(d) == {"peak_acceleration_m_s2", "max_rms_1s_m_s2", "comfort_class",
+                      "comfort_description", "en1990_limit_m_s2", "en1990_ok"}
+    assert Verdict(**json.loads(json.dumps(d))) == v  # what the CLI does with summary.json
+    line = v.line()
+    assert "CL2" in line and "meets" in line and "0.7" in line and "0.600" in line
+
+
+@pytest.mark.parametrize(("peak", "ok"), [(0.69, True), (0.7, True), (0.71, False)])
+def test_verdict_en1990_limit(peak: float, ok: bool) -> None:
+    """The EN 1990 check is peak ≤ 0.7 m/s² (the limit itself passes)."""
+    t = np.linspace(0.0, 2.0, 201)
+    a = np.zeros(t.size)
+    a[100] = -peak  # the sign does not matter
+    v = verdict(t, a)
+    assert v.peak_acceleration_m_s2 == pytest.approx(peak)
+    assert v.en1990_ok is ok
+    assert ("meets" if ok else "exceeds") in v.line()
