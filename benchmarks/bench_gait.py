@@ -175,11 +175,11 @@ def main(argv: list[str] | None = None) -> None:
     for k in range(opt_repeats):
         p = make_problem()
         inst = Instrument(p)
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         sol = optimise_gait(p, x0, settings, progress=None, stage="bench")
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
         exact.append((wall, sol, inst.seconds / wall))
-        print(f"  run {k + 1}: {sol.iterations:4d} iterations  {wall:7.2f} s  "
+        print(f"  run {k + 1}: {sol.iterations:4d} iterations  {wall:7.2f} s ({cpu:.2f} s CPU)  "
               f"({wall / sol.iterations * 1e3:6.1f} ms/iteration)  E_m {sol.energy_j:8.3f} J  "
               f"max violation {sol.max_violation:.1e}  converged {sol.converged}")
         print(f"         {len(inst.points)} points evaluated; {inst.seconds:.2f} s "
@@ -208,11 +208,11 @@ def main(argv: list[str] | None = None) -> None:
 
         print(f"\noptimisation with finite-difference gradients (SLSQP without jac, "
               f"maxiter {fd_maxiter}, ftol {settings.tolerance:g}), 1 run:")
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         res = minimize(objective, x0, method="SLSQP",
                        constraints=[{"type": "ineq", "fun": constraints}],
                        options={"maxiter": fd_maxiter, "ftol": settings.tolerance})
-        fd_wall = time.perf_counter() - t0
+        fd_wall, fd_cpu = time.perf_counter() - t0, time.process_time() - c0
         fd_inside, fd_points = inst.seconds, len(inst.points)
         x = np.asarray(res.x, dtype=float)
         violation = p.max_violation(x)
@@ -220,8 +220,8 @@ def main(argv: list[str] | None = None) -> None:
         converged = violation <= settings.feasibility_tolerance and (
             bool(res.success) or (np.isfinite(kkt) and kkt <= settings.kkt_tolerance))
         fd_per_iter = fd_wall / max(1, res.nit)
-        print(f"  {res.nit:4d} iterations  {fd_wall:7.2f} s  ({fd_per_iter * 1e3:6.1f} "
-              f"ms/iteration)  E_m {p.energy_per_cycle_j(x):8.3f} J  max violation "
+        print(f"  {res.nit:4d} iterations  {fd_wall:7.2f} s ({fd_cpu:.2f} s CPU)  "
+              f"({fd_per_iter * 1e3:6.1f} ms/iteration)  E_m {p.energy_per_cycle_j(x):8.3f} J  max violation "
               f"{violation:.1e}  KKT residual {kkt:.1e}  converged {converged}")
         print(f"  SLSQP: {res.message} (status {res.status}); calls: objective "
               f"{calls['objective']}, constraints {calls['constraints']}; {fd_points} points "

@@ -30,6 +30,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
+from ._checks import is_real
 from .errors import ModelError
 
 SEGMENT_NAMES = ("hat", "thigh", "shank", "foot")
@@ -150,7 +151,7 @@ class BodyParameters:
 
 
 def _check_positive(name: str, value: float) -> float:
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+    if not (is_real(value) and value > 0):
         raise ModelError(f"{name} must be a positive finite number, got {value!r}")
     return float(value)
 

@@ -18,7 +18,13 @@ leading foot's heel strike, with τ = t − t_HS:
   rescaled by its end value e^{−8} ≈ 3·10⁻⁴ so that it reaches exactly zero at
   toe off (no jump in the force).
 
-The leading foot carries the rest. Each foot's share of the moment is
+The leading foot carries the rest. Ren's fore-aft share of the trailing foot
+exceeds 1 (about 1.47 near τ = 1/3: the trailing foot propels while the
+leading one brakes) and decays more slowly than its vertical share, so near
+toe off the per-foot friction cone leaves the total fore-aft force little
+room; this is a property of the published functions, kept as published.
+
+Each foot's share of the moment is
 referred to the foot's *own* contact point (see :mod:`hsi_pin.problem`),
 otherwise both centres of pressure would be forced to the whole-body one,
 between the feet.

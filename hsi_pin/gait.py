@@ -39,6 +39,7 @@ from functools import cached_property
 
 import numpy as np
 
+from ._checks import is_integer, is_real
 from .errors import ScenarioError
 from .walker import JOINTS, SIDES, PlanarBody
 
@@ -94,14 +95,14 @@ class GaitParameters:
             "friction_coefficient": (self.friction_coefficient, 0.0, 5.0, "a friction coefficient"),
         }
         for key, (value, lo, hi, why) in checks.items():
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and lo < value < hi):
+            if not (is_real(value) and lo < value < hi):
                 raise ScenarioError(f"gait.{key} = {value!r} is outside ({lo}, {hi}) ({why})")
         if not 0.0 <= self.foot_flat_fraction <= self.heel_off_fraction <= 1.0:
             raise ScenarioError(
                 "gait: need 0 <= foot_flat_fraction <= heel_off_fraction <= 1, got "
                 f"{self.foot_flat_fraction!r} and {self.heel_off_fraction!r}"
             )
-        if not (isinstance(self.fourier_order, int) and 1 <= self.fourier_order <= 20):
+        if not (is_integer(self.fourier_order) and 1 <= self.fourier_order <= 20):
             raise ScenarioError(f"gait.fourier_order = {self.fourier_order!r}; expected an "
                                 "integer from 1 to 20")
         if self.load_sharing not in ("linear", "ren2008"):
@@ -278,7 +279,7 @@ class GaitBasis:
         """Coefficients per series with their meaning, for ``coefficients.json``."""
         out: dict[str, dict[str, object]] = {}
         for name, (sl, n, constant) in self.layout.items():
-            if sl.stop == sl.start:
+            if self.gait.symmetric and name.endswith("_r"):
                 out[name] = {"same_as": name[:-1] + "l", "phase_shift_cycles": 0.5}
                 continue
             c = coeffs[sl]

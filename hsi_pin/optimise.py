@@ -13,7 +13,6 @@ SLSQP's multipliers, is within ``kkt_tolerance``.
 
 from __future__ import annotations
 
-import math
 import sys
 import time
 from collections.abc import Callable
@@ -23,6 +22,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.optimize import minimize
 
+from ._checks import is_integer, is_real
 from .errors import ScenarioError
 from .gait import GaitBasis
 from .problem import GaitProblem
@@ -62,14 +62,14 @@ class SolverSettings:
     screening_margin: float = 0.02
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.max_iterations, int) and self.max_iterations >= 1):
+        if not (is_integer(self.max_iterations) and self.max_iterations >= 1):
             raise ScenarioError(f"solver.max_iterations = {self.max_iterations!r}; expected a "
                                 "positive integer")
-        if not (isinstance(self.restarts, int) and self.restarts >= 0):
+        if not (is_integer(self.restarts) and self.restarts >= 0):
             raise ScenarioError(f"solver.restarts = {self.restarts!r}; expected an integer >= 0")
         for key in ("tolerance", "feasibility_tolerance", "kkt_tolerance", "screening_margin"):
             value = getattr(self, key)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            if not (is_real(value) and value > 0):
                 raise ScenarioError(f"solver.{key} = {value!r}; expected a positive number")
 
 

@@ -252,6 +252,7 @@ def rigid_summary(rigid: RigidRun) -> dict[str, object]:
 def bridge_summary(rigid: RigidRun, bridge: BridgeRun) -> dict[str, object]:
     """The ``hsi`` object of ``summary.json``."""
     c = bridge.coupled
+    per = c.problem.settings.grid_points
     table = crossing_table(rigid, bridge)
     on_span = ~np.isnan(table["force_total_N"])
     peak = float(np.nanmax(table["force_total_N"][on_span]))
@@ -265,6 +266,9 @@ def bridge_summary(rigid: RigidRun, bridge: BridgeRun) -> dict[str, object]:
         "message": c.message,
         "energy_J": float(np.mean(c.energy_by_cycle_j[: c.plan.cycles_on_span])),
         "energy_by_cycle_J": c.energy_by_cycle_j.tolist(),
+        "peak_vertical_grf_by_cycle_N": np.nanmax(
+            table["force_total_N"][: c.plan.cycles * per].reshape(c.plan.cycles, per), axis=1
+        ).tolist(),
         "cycles_on_span": c.plan.cycles_on_span,
         "cycles_simulated": c.plan.cycles,
         "midspan_cycle": mid,

@@ -37,13 +37,13 @@ affine Fourier maps.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 import pinocchio as pin
 
+from ._checks import is_integer, is_real
 from .anthropometry import GRAVITY_M_S2
 from .contact import contact_points, foot_schedule
 from .dynamics import gravity_vector
@@ -88,13 +88,13 @@ class ProblemSettings:
     joint_limits_rad: dict[str, tuple[float, float]] | None = None
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.grid_points, int) and self.grid_points >= 20
+        if not (is_integer(self.grid_points) and self.grid_points >= 20
                 and self.grid_points % 2 == 0):
             raise ScenarioError(f"solver.grid_points = {self.grid_points!r}; expected an even "
                                 "integer >= 20")
         for key in ("contact_band_m", "cop_margin_m", "swing_clearance_m", "power_smoothing_w"):
             value = getattr(self, key)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+            if not (is_real(value) and value >= 0):
                 raise ScenarioError(f"solver.{key} = {value!r}; expected a non-negative number")
 
 

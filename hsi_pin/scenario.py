@@ -36,12 +36,12 @@ allowed, before any computation.
 from __future__ import annotations
 
 import dataclasses
-import math
 import sys
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
+from ._checks import is_integer, is_real
 from .errors import HsiPinError, ScenarioError
 from .gait import GaitParameters
 from .optimise import SolverSettings
@@ -96,12 +96,12 @@ class BridgeSpec:
 
     def __post_init__(self) -> None:
         _positive("bridge.length_m", self.length_m)
-        if not (isinstance(self.n_modes, int) and 1 <= self.n_modes <= 50):
+        if not (is_integer(self.n_modes) and 1 <= self.n_modes <= 50):
             raise ScenarioError(f"bridge.n_modes = {self.n_modes!r}; expected an integer 1 to 50")
-        if not (isinstance(self.damping_ratio, (int, float)) and 0.0 <= self.damping_ratio < 1.0):
+        if not (is_real(self.damping_ratio) and 0.0 <= self.damping_ratio < 1.0):
             raise ScenarioError(f"bridge.damping_ratio = {self.damping_ratio!r}; expected a "
                                 "number in [0, 1)")
-        if not (isinstance(self.free_vibration_s, (int, float)) and self.free_vibration_s >= 0):
+        if not (is_real(self.free_vibration_s) and self.free_vibration_s >= 0):
             raise ScenarioError(f"bridge.free_vibration_s = {self.free_vibration_s!r}; expected "
                                 "a non-negative number of seconds")
         if self.integrator not in ("newmark", "rk45"):
@@ -175,11 +175,11 @@ class CouplingSettings:
     relaxation: float = 1.0
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.max_iterations, int) and self.max_iterations >= 1):
+        if not (is_integer(self.max_iterations) and self.max_iterations >= 1):
             raise ScenarioError(f"coupling.max_iterations = {self.max_iterations!r}; expected "
                                 "a positive integer")
         _positive("coupling.tolerance", self.tolerance)
-        if not (isinstance(self.relaxation, (int, float)) and 0.0 < self.relaxation <= 1.0):
+        if not (is_real(self.relaxation) and 0.0 < self.relaxation <= 1.0):
             raise ScenarioError(f"coupling.relaxation = {self.relaxation!r}; expected (0, 1]")
 
 
@@ -206,9 +206,7 @@ class Scenario:
 
 
 def _positive(key: str, value: Any) -> None:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
-        math.isfinite(value) and value > 0
-    ):
+    if not (is_real(value) and value > 0):
         raise ScenarioError(f"{key} = {value!r}; expected a positive number")
 
 

@@ -8,7 +8,8 @@ Tolerances, and why
   h²/6 · |f'''|, and for a series with coefficients c_n at harmonic n,
   |f'''| ≤ Σ |c_n| (n ω)³; a joint angle is the difference of two absolute
   series, so twice that. The bound is computed from the actual
-  coefficients (≈ 1e-6 here) and the rounding ε |f| / h (≈ 1e-10) is added.
+  coefficients (≈ 1e-6 here; measured errors are about half of it) and
+  10 ε max(|q|, |v|) / h (≈ 1e-8) is added for rounding.
   A wrong derivative (missing factor n ω, wrong phase) is O(1).
 * Symmetry, periodicity, stride: identities of the basis, exact up to the
   rounding of sin/cos at arguments ~ 60 rad and of x ≈ 1.5 m; 1e-12.
@@ -334,13 +335,6 @@ def test_describe_lists_every_series(body, symmetric):
         assert entry["b"] == own[1::2].tolist()
 
 
-@pytest.mark.xfail(
-    reason="BUG hsi_pin/gait.py GaitBasis.describe: a series with no coefficients of its own "
-           "is taken for a mirrored right-leg series (`if sl.stop == sl.start`), so at "
-           "fourier_order=1 in a symmetric gait base_x (no even harmonic, no constant) is "
-           "described as {'same_as': 'base_l'}; test `name.endswith('_r')` as series_matrix does",
-    strict=True,
-)
 def test_describe_order_one_symmetric_base_x(body):
     basis = basis_for(body, fourier_order=1)
     assert basis.layout["base_x"][0].stop == basis.layout["base_x"][0].start
@@ -349,15 +343,6 @@ def test_describe_order_one_symmetric_base_x(body):
     assert entry["harmonics"] == []
 
 
-@pytest.mark.xfail(
-    reason="BUG hsi_pin/gait.py GaitParameters.__post_init__: the type checks "
-           "`isinstance(value, (int, float))` / `isinstance(self.fourier_order, int)` reject "
-           "NumPy scalars that are not Python-int/float subclasses (np.int64 from a sweep over "
-           "np.arange, np.float32), and the message then misstates the range "
-           "('np.float32(1.5) is outside (0.0, 3.0)'); test numbers.Real / numbers.Integral "
-           "(excluding bool) instead",
-    strict=True,
-)
 @pytest.mark.parametrize(("key", "value"), [("fourier_order", np.int64(5)),
                                             ("speed_m_s", np.float32(1.5))])
 def test_gait_parameters_accept_numpy_scalars(key, value):

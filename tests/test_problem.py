@@ -502,11 +502,5 @@ def test_grid_and_basis(walker, problems):
     assert p.schedules["l"].stance.shape == p.t_s.shape
 
 
-@pytest.mark.xfail(
-    reason="BUG hsi_pin/problem.py ProblemSettings.__post_init__: "
-           "`isinstance(self.grid_points, int)` rejects np.int64 (e.g. a grid-convergence sweep "
-           "over np.arange(50, 401, 50)); test numbers.Integral (excluding bool) instead",
-    strict=True,
-)
 def test_problem_settings_accept_numpy_integer():
     assert ProblemSettings(grid_points=np.int64(100)).grid_points == 100
