@@ -26,6 +26,11 @@ repeats:
 * whether the issue's target, rigid-ground optimisation under 10 s on 2
   cores, is met (median exact wall time).
 
+* the exact optimisation in child processes with OpenBLAS at 1 thread and
+  at its default (all cores), alternated: SLSQP's subproblem calls BLAS,
+  and on a shared 2-core machine its threads can cost more than they gain
+  (the thread count also changes the rounding, hence the iterations).
+
 ``--quick`` runs 7 evaluation repeats, one exact optimisation and caps the
 FD run at 15 iterations (its per-iteration cost is still measured; its wall
 time then is not that of a full run).
@@ -34,8 +39,10 @@ time then is not that of a full run).
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import statistics
+import subprocess
 import sys
 import time
 from collections.abc import Callable
@@ -116,6 +123,50 @@ def kkt_residual(problem: GaitProblem, x: np.ndarray, multipliers: np.ndarray | 
     return float(np.max(np.abs(r)) / max(1.0, float(np.max(np.abs(grad)))))
 
 
+def one_exact_run() -> None:
+    """Child mode: one exact-gradient optimisation, one JSON line on stdout."""
+    scenario = Scenario()
+    walker = scenario.load_walker()
+    problem = GaitProblem(walker, scenario.gait, scenario.problem)
+    x0 = initial_guess(problem.basis, walker)
+    c0, t0 = time.process_time(), time.perf_counter()
+    sol = optimise_gait(problem, x0, scenario.solver, progress=None)
+    print(json.dumps({"wall": time.perf_counter() - t0, "cpu": time.process_time() - c0,
+                      "iterations": sol.iterations, "energy": sol.energy_j,
+                      "converged": sol.converged}))
+
+
+def blas_threads_compare(runs: int) -> None:
+    """Exact optimisation in child processes, OpenBLAS at 1 thread vs its default, alternated."""
+    default = os.environ.get("OPENBLAS_NUM_THREADS", "")
+    labels = {"1": "OPENBLAS_NUM_THREADS=1",
+              default: f"OPENBLAS_NUM_THREADS={default or '(unset)'}"}
+    if default == "1":
+        return
+    print(f"\nexact optimisation in child processes, BLAS threads side by side, {runs} run(s) each"
+          " (alternated):")
+    out: dict[str, list[dict]] = {"1": [], default: []}
+    for _ in range(runs):
+        for threads in out:
+            env = dict(os.environ)
+            if threads:
+                env["OPENBLAS_NUM_THREADS"] = threads
+            else:
+                env.pop("OPENBLAS_NUM_THREADS", None)
+            proc = subprocess.run([sys.executable, __file__, "--one-exact"], env=env,
+                                  capture_output=True, text=True, check=True)
+            out[threads].append(json.loads(proc.stdout.strip().splitlines()[-1]))
+    medians = {}
+    for threads, rows in out.items():
+        wall = statistics.median(r["wall"] for r in rows)
+        medians[threads] = wall
+        print(f"  {labels[threads]:<32} median {wall:6.2f} s wall, "
+              f"{statistics.median(r['cpu'] for r in rows):6.2f} s CPU, iterations "
+              f"{[r['iterations'] for r in rows]}, E_m {rows[0]['energy']:.3f} J, converged "
+              f"{all(r['converged'] for r in rows)}")
+    print(f"  ratio {labels[default]} / 1 thread: {medians[default] / medians['1']:.2f}")
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true",
@@ -129,7 +180,13 @@ def main(argv: list[str] | None = None) -> None:
                         help="cap on the FD run's iterations (default: the solver's "
                              "max_iterations, quick 15)")
     parser.add_argument("--no-fd", action="store_true", help="skip the finite-difference run")
+    parser.add_argument("--no-blas", action="store_true",
+                        help="skip the OpenBLAS 1-thread vs default comparison (skipped in quick)")
+    parser.add_argument("--one-exact", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.one_exact:
+        one_exact_run()
+        return
     repeat = args.repeat or (7 if args.quick else 21)
     opt_repeats = args.opt_repeats or (1 if args.quick else 3)
 
@@ -145,7 +202,9 @@ def main(argv: list[str] | None = None) -> None:
     n_rows = problem.constraint_values(x0).size
     load = os.getloadavg()
     print(f"pinocchio {pin.__version__}, numpy {np.__version__}, scipy {scipy.__version__}, "
-          f"{os.cpu_count()} CPU(s), load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}")
+          f"{os.cpu_count()} CPU(s), OPENBLAS_NUM_THREADS="
+          f"{os.environ.get('OPENBLAS_NUM_THREADS', '(unset)')}, load average {load[0]:.2f} "
+          f"{load[1]:.2f} {load[2]:.2f}")
     print(f"default scenario, rigid ground: {x0.size} coefficients, {n_rows} constraint rows, "
           f"{scenario.problem.grid_points} grid points")
 
@@ -221,16 +280,19 @@ def main(argv: list[str] | None = None) -> None:
             bool(res.success) or (np.isfinite(kkt) and kkt <= settings.kkt_tolerance))
         fd_per_iter = fd_wall / max(1, res.nit)
         print(f"  {res.nit:4d} iterations  {fd_wall:7.2f} s ({fd_cpu:.2f} s CPU)  "
-              f"({fd_per_iter * 1e3:6.1f} ms/iteration)  E_m {p.energy_per_cycle_j(x):8.3f} J  max violation "
-              f"{violation:.1e}  KKT residual {kkt:.1e}  converged {converged}")
+              f"({fd_per_iter * 1e3:6.1f} ms/iteration)  E_m {p.energy_per_cycle_j(x):8.3f} J  "
+              f"max violation {violation:.1e}  KKT residual {kkt:.1e}  converged {converged}")
         print(f"  SLSQP: {res.message} (status {res.status}); calls: objective "
               f"{calls['objective']}, constraints {calls['constraints']}; {fd_points} points "
               f"evaluated; {fd_inside:.2f} s ({fd_inside / fd_wall:.0%}) inside GaitProblem")
-        note = "" if res.nit >= exact_iter else (
-            f" (FD run capped at {res.nit} iterations: not a full run)")
+        note = "" if res.status != 9 else (
+            f" (FD run stopped at its cap of {res.nit} iterations: not a full run)")
         print(f"  speed-up of exact gradients, FD wall / exact wall: "
               f"{fd_wall / exact_wall:.1f}x{note}")
         print(f"  cost per iteration, FD / exact: {fd_per_iter / exact_per_iter:.1f}x")
+
+    if not (args.quick or args.no_blas):
+        blas_threads_compare(opt_repeats)
 
     # ---------------------------------------------------------------- target
     cores = os.cpu_count()

@@ -179,7 +179,9 @@ def main(argv: list[str] | None = None) -> None:
 
     load = os.getloadavg()
     print(f"pinocchio {pin.__version__}, numpy {np.__version__}, scipy {scipy.__version__}, "
-          f"{os.cpu_count()} CPU(s), load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}")
+          f"{os.cpu_count()} CPU(s), OPENBLAS_NUM_THREADS="
+          f"{os.environ.get('OPENBLAS_NUM_THREADS', '(unset)')}, load average {load[0]:.2f} "
+          f"{load[1]:.2f} {load[2]:.2f}")
     scenario = load_scenario()
     cli_median = bench_cli(runs)
     rigid = bench_stages(scenario, runs)

@@ -16,9 +16,16 @@ is the self-consistent response for those kinematics. The loop is
 2. the bridge solve → the contact acceleration a_g produced, eq. (14);
 3. the residual max|a_g,produced − a_g,k| / max|a_g,produced|; stop when it
    is below ``tolerance`` (the gait is then optimal for the a_g it produces,
-   to that tolerance);
-4. a_g,k+1 = a_g,k + relaxation (a_g,produced − a_g,k); re-optimise the gait
-   minimising the mean E_m per cycle on the span with a_g,k+1 (warm start).
+   to that tolerance; the load points use the centres of pressure of the
+   a_g the gait was optimised for, a 1e-4 effect on a_g);
+4. a_g,k+1 = a_g,k + ω_k r_k with r_k = a_g,produced − a_g,k; re-optimise the
+   gait minimising the mean E_m per cycle on the span with a_g,k+1 (warm
+   start). ω_0 = ``relaxation``; with ``aitken`` acceleration (default) the
+   factor then follows Aitken's Δ² rule, ω_k = −ω_{k−1} r_{k−1}·(r_k − r_{k−1})
+   / |r_k − r_{k−1}|², as in partitioned fluid–structure coupling (Küttler &
+   Wall 2008, Comput. Mech. 43:61). It matters near resonance: when the deck
+   does not carry the pedestrian's mass (no detuning) the plain iteration
+   swings between two gaits, the map's slope being close to −1.
 
 The walker enters with its left heel striking the deck at x = 0 at t = 0
 and walks until both feet have left the span: ``cycles_on_span`` =
@@ -80,9 +87,11 @@ def foot_loads(
         On the crossing grid, with the a_g the evaluation used.
     ev : Evaluation
     carried_mass : bool
-        True: the rigid-ground forces F⁰ and the pedestrian mass carried by
-        the feet (paper eq. 18). False: the forces as they are, no carried
-        mass (the walker as a moving force history).
+        Whether the bridge carries the pedestrian's mass (paper eq. 18). The
+        loads are always the rigid-ground forces F⁰ = F_z − m_p a_g (paper
+        eq. 15's F_L, F_R); with the mass off, the deck does not feel the
+        pedestrian's inertial reaction m_p a_g (the paper's "forces without
+        the influence of the acceleration on the structure").
 
     Returns
     -------
@@ -94,7 +103,7 @@ def foot_loads(
     mass = problem.walker.total_mass_kg
     x_entry = -float(ev.points["heel_l"][0].val[0])
     shares = np.stack([problem.schedules[s].vertical_share for s in SIDES], axis=1)
-    fz = ev.wrench[1].val - (mass * problem.a_g if carried_mass else 0.0)
+    fz = ev.wrench[1].val - mass * problem.a_g
     force = shares * fz[:, None]
     x = np.empty_like(force)
     for i, side in enumerate(SIDES):
@@ -211,6 +220,8 @@ def solve_coupled(
     history: list[dict[str, float]] = []
     residual = math.inf
     loads = response = a_prod = None
+    omega = coupling.relaxation
+    previous: np.ndarray | None = None
     x_entry = 0.0
     for it in range(coupling.max_iterations + 1):
         loads, response, a_prod, x_entry = bridge_response(
@@ -231,7 +242,14 @@ def solve_coupled(
                      f"elapsed {history[-1]['elapsed_s']:.1f} s")
         if residual <= coupling.tolerance or it == coupling.max_iterations:
             break
-        a_used = a_used + coupling.relaxation * (a_prod - a_used)
+        r = a_prod - a_used
+        if coupling.acceleration == "aitken" and previous is not None:
+            dr = r - previous
+            if float(dr @ dr) > 0.0:
+                omega = float(np.clip(-omega * (previous @ dr) / (dr @ dr), 0.05, 1.0))
+        previous = r
+        history[-1]["relaxation"] = omega
+        a_used = a_used + omega * r
         problem = make(a_used)
         solution = optimise_gait(problem, coeffs, solver_settings, progress,
                                  stage="bridge gait", screen=True)

@@ -170,13 +170,26 @@ def bridge_gait_table(bridge: BridgeRun) -> dict[str, np.ndarray]:
     return table
 
 
+def on_span_mask(loads: MovingLoads, span_m: float, point: int | None = None) -> np.ndarray:
+    """Samples where a load point is loaded and on the span (``point=None``: the walker is
+    wholly on it, every loaded foot on the span)."""
+    x = loads.x_m
+    loaded = loads.mass_shares > 0
+    on = loaded & (x >= 0.0) & (x <= span_m)
+    if point is not None:
+        return on[:, point]
+    return np.all(on | ~loaded, axis=1)
+
+
 def crossing_table(rigid: RigidRun, bridge: BridgeRun) -> dict[str, np.ndarray]:
     """``crossing.csv``: time series over the whole crossing and the free vibration after it.
 
     Columns ``t_s``; ``x_load_l_m``, ``x_load_r_m`` (deck x of each foot's
     centre of pressure, empty when the foot is unloaded or off the span);
-    ``force_l_N``, ``force_r_N``, ``force_total_N`` (vertical ground reaction
-    on the bridge, consistent with its response); ``force_total_rigid_N``
+    ``force_l_N``, ``force_r_N`` (vertical force of each foot on the deck, 0
+    while that foot is off the span), ``force_total_N`` (the walker's whole
+    vertical ground reaction, consistent with the deck response);
+    ``force_total_rigid_N``
     (the rigid-ground optimum at the same time); ``contact_acceleration_m_s2``
     (a_g, eq. 14) and ``contact_displacement_m`` (share-weighted under the
     feet); ``midspan_displacement_m``, ``midspan_acceleration_m_s2``. Deck
@@ -191,16 +204,16 @@ def crossing_table(rigid: RigidRun, bridge: BridgeRun) -> dict[str, np.ndarray]:
     mass = c.problem.walker.total_mass_kg
     at = response.at_loads(loads)
     shares = loads.mass_shares
-    fz = loads.force_down_n.sum(axis=1) + (mass * c.a_g_produced_m_s2
-                                           if loads.carried_mass_kg > 0 else 0.0)
+    # the walker's ground reaction: rigid-ground part plus its inertia on the deck
+    fz = loads.force_down_n.sum(axis=1) + mass * c.a_g_produced_m_s2
     table: dict[str, np.ndarray] = {"t_s": response.t_s}
     for i, side in enumerate(SIDES):
         x = nan.copy()
-        on = (shares[:, i] > 0) & (loads.x_m[:, i] >= 0) & (loads.x_m[:, i] <= span)
+        on = on_span_mask(loads, span, i)
         x[:n_load][on] = loads.x_m[on, i]
         table[f"x_load_{side}_m"] = x
         f = nan.copy()
-        f[:n_load] = shares[:, i] * fz
+        f[:n_load] = np.where(on, shares[:, i] * fz, 0.0)
         table[f"force_{side}_N"] = f
     total = nan.copy()
     total[:n_load] = fz
@@ -254,8 +267,9 @@ def bridge_summary(rigid: RigidRun, bridge: BridgeRun) -> dict[str, object]:
     c = bridge.coupled
     per = c.problem.settings.grid_points
     table = crossing_table(rigid, bridge)
-    on_span = ~np.isnan(table["force_total_N"])
-    peak = float(np.nanmax(table["force_total_N"][on_span]))
+    n_load = c.loads.t_s.size
+    on_span = on_span_mask(c.loads, c.response.beam.length_m)
+    peak = float(np.max(table["force_total_N"][:n_load][on_span]))
     rigid_peak = float(np.max(rigid.problem.evaluate(rigid.solution.coeffs).wrench[1].val))
     cycle = bridge_gait_table(bridge)
     mid = midspan_cycle(bridge)

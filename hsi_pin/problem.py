@@ -21,13 +21,22 @@ kinematics q, v, a are affine in c. At each t_k:
 4. E_m = ∫ Σ_j |τ_j ω_j| dt (paper eq. 2) over the cycles, per cycle; the
    optimiser sees Σ sqrt((τ_j ω_j)² + ε²) Δt, the exact value is reported.
 
-Constraint rows (all written as g(c) ≥ 0 and scaled to metres, radians or
-body weights): joint ranges; sole points above ground; in contact, the
-contact point within ``contact_band`` of the ground and not sliding by more
-than ``contact_band`` from where it landed; swing clearance at mid swing;
-friction |F_ix| ≤ μ F_iz (which implies F_z ≥ 0); each centre of
-pressure within its contact patch. Stride length x_ankle(T) − x_ankle(0) = V T and periodicity
-hold by construction of the basis (tested).
+Constraint rows, all written as g(c) ≥ 0, in these units:
+
+* joint ranges — rad;
+* sole points above ground; in contact, the contact point within
+  ``contact_band`` of the ground and not sliding by more than
+  ``contact_band`` from where it landed; swing clearance at mid swing — m;
+* friction μ F_iz ± F_ix ≥ 0 per loaded foot, divided by the foot's vertical
+  share and the body weight — body weights of the *total* vertical force
+  (this implies F_z ≥ 0);
+* each centre of pressure within its contact patch, (c_i − lo_i) F_z / W and
+  (hi_i − c_i) F_z / W — metres weighted by the total vertical force in body
+  weights (no division by a force that may vanish).
+
+A violation of 1e-4 is thus 0.1 mm, 1e-4 rad, or 1e-4 body weights. Stride
+length x_ankle(T) − x_ankle(0) = V T and periodicity hold by construction
+of the basis (tested).
 
 Derivatives are exact: Pinocchio's ``computeRNEADerivatives`` and frame
 Jacobians per sample, carried through the algebra above by forward-mode
@@ -95,7 +104,7 @@ class ProblemSettings:
         for key in ("contact_band_m", "cop_margin_m", "swing_clearance_m", "power_smoothing_w"):
             value = getattr(self, key)
             if not (is_real(value) and value >= 0):
-                raise ScenarioError(f"solver.{key} = {value!r}; expected a non-negative number")
+                raise ScenarioError(f"contact.{key} = {value!r}; expected a non-negative number")
 
 
 class Jet:
@@ -547,7 +556,7 @@ class GaitProblem:
         return self.constraint_rows(coeffs)[1]
 
     def max_violation(self, coeffs: np.ndarray) -> float:
-        """Largest violation max(0, −g) over all rows (scaled units: m, rad, body weights)."""
+        """Largest violation max(0, −g) over all rows (units: module docstring)."""
         g = self.constraint_values(coeffs)
         return float(max(0.0, -g.min()))
 

@@ -26,7 +26,7 @@ Schema (every key optional; the defaults are the paper's case)::
     n_modes, damping_ratio, pedestrian_mass (bool), free_vibration_s, integrator
 
     [coupling]          # hsi_pin.coupling.CouplingSettings
-    max_iterations, tolerance, relaxation
+    max_iterations, tolerance, relaxation, acceleration
 
 Unknown keys, wrong types and out-of-range values raise
 :class:`~hsi_pin.errors.ScenarioError` naming the key, the value and what is
@@ -104,6 +104,10 @@ class BridgeSpec:
         if not (is_real(self.free_vibration_s) and self.free_vibration_s >= 0):
             raise ScenarioError(f"bridge.free_vibration_s = {self.free_vibration_s!r}; expected "
                                 "a non-negative number of seconds")
+        if self.frequencies_hz is not None and len(self.frequencies_hz) < self.n_modes:
+            raise ScenarioError(
+                f"bridge.n_modes = {self.n_modes!r} but bridge.frequencies_hz lists only "
+                f"{len(self.frequencies_hz)} frequencies; give one per mode")
         if self.integrator not in ("newmark", "rk45"):
             raise ScenarioError(f"bridge.integrator = {self.integrator!r}; expected 'newmark' "
                                 "or 'rk45'")
@@ -164,15 +168,23 @@ class CouplingSettings:
         nearby start lands on gaits about 0.3 % apart in E_m (the optimum is
         flat) whose a_g differ by 1–2 % of its peak; below that the loop
         measures the optimiser's resolution, not the coupling. The bridge
-        response reported is exactly consistent with the final gait's forces
-        (the pedestrian's mass is carried in the bridge equations).
+        response reported is consistent with the final gait's forces (with
+        the pedestrian's mass carried in the bridge equations), up to the
+        load positions, which use the a_g the gait was optimised for (a
+        1e-4 relative effect on a_g).
     relaxation : float
-        a_g(next) = a_g(used) + relaxation · (a_g(produced) − a_g(used)).
+        a_g(next) = a_g(used) + ω · (a_g(produced) − a_g(used)), ω = relaxation
+        at the first update.
+    acceleration : {"aitken", "none"}
+        ``"aitken"``: ω then follows Aitken's Δ² rule (clipped to
+        [0.05, 1]); ``"none"``: ω stays ``relaxation``
+        (:mod:`hsi_pin.coupling`).
     """
 
     max_iterations: int = 8
     tolerance: float = 0.025
     relaxation: float = 1.0
+    acceleration: str = "aitken"
 
     def __post_init__(self) -> None:
         if not (is_integer(self.max_iterations) and self.max_iterations >= 1):
@@ -181,6 +193,9 @@ class CouplingSettings:
         _positive("coupling.tolerance", self.tolerance)
         if not (is_real(self.relaxation) and 0.0 < self.relaxation <= 1.0):
             raise ScenarioError(f"coupling.relaxation = {self.relaxation!r}; expected (0, 1]")
+        if self.acceleration not in ("aitken", "none"):
+            raise ScenarioError(f"coupling.acceleration = {self.acceleration!r}; expected "
+                                "'aitken' or 'none'")
 
 
 @dataclass(frozen=True)
@@ -271,16 +286,17 @@ def scenario_from_dict(data: dict[str, Any], source: str = "<dict>",
         if unknown:
             raise ScenarioError(f"unknown table(s) {unknown}; expected some of {sorted(_TABLES)}")
         built: dict[str, Any] = {}
-        grid: dict[str, Any] = {}
-        for table, cls in _TABLES.items():
+        tables: dict[str, dict[str, Any]] = {}
+        for table in _TABLES:
             raw = data.get(table, {})
             if not isinstance(raw, dict):
                 raise ScenarioError(f"[{table}] must be a table, got {raw!r}")
-            raw = dict(raw)
-            if table == "solver":
-                for key in _SOLVER_GRID_KEYS:
-                    if key in raw:
-                        grid[key] = raw.pop(key)
+            tables[table] = dict(raw)
+        # the grid is a solver setting in the file but lives in ProblemSettings
+        grid = {key: tables["solver"].pop(key) for key in _SOLVER_GRID_KEYS
+                if key in tables["solver"]}
+        for table, cls in _TABLES.items():
+            raw = tables[table]
             hidden = _HIDDEN.get(table, set())
             allowed = {f.name: f for f in fields(cls) if f.name not in hidden}
             bad = sorted(set(raw) - set(allowed))
@@ -348,7 +364,8 @@ _COMMENTS = {
     "bridge": "The paper's Table 1 as its results need it (frequencies used as Hz). For a "
               "beam from geometry, remove frequencies_hz and mass_per_length_kg_m and give "
               "width_m, depth_m, density_kg_m3 and youngs_modulus_pa or concrete_strength_mpa.",
-    "coupling": "Walker-bridge fixed point: relative a_g tolerance, relaxation in (0, 1].",
+    "coupling": "Walker-bridge fixed point: relative a_g tolerance, first relaxation factor "
+                "in (0, 1], acceleration \"aitken\" or \"none\".",
 }
 
 
@@ -371,6 +388,8 @@ def scenario_to_toml(scenario: Scenario | None = None) -> str:
             value = getattr(obj, f.name)
             if value is None or (table == "walker" and f.name == "name_map" and not value):
                 continue
+            if table == "walker" and obj.urdf is not None and f.name in ("mass_kg", "height_m"):
+                continue  # a URDF walker's mass and height are the URDF's
             parts.append(f"{f.name} = {_toml_value(value)}")
         parts.append("")
     return "\n".join(parts)

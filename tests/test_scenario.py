@@ -106,17 +106,11 @@ def test_non_default_scenario_round_trips(tmp_path: Path) -> None:
     same_case(load_scenario(write(tmp_path, scenario_to_toml(s))), s)
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="BUG: [solver] grid_points is silently ignored by scenario_from_dict "
-                          "(the [contact] table is built before [solver] pops grid_points)")
 def test_grid_points_is_read_from_the_solver_table(tmp_path: Path) -> None:
     s = load_scenario(write(tmp_path, "[solver]\ngrid_points = 40\n"))
     assert s.problem.grid_points == 40
 
 
-@pytest.mark.xfail(strict=True, raises=ScenarioError,
-                   reason="BUG: scenario_to_toml writes urdf together with mass_kg/height_m "
-                          "for a URDF walker, which load_scenario then rejects")
 def test_urdf_walker_scenario_round_trips(tmp_path: Path) -> None:
     s = Scenario(walker=WalkerSpec(urdf=str(COMMITTED_URDF)))
     same_case(load_scenario(write(tmp_path, scenario_to_toml(s))), s)
@@ -298,9 +292,6 @@ def test_rejects_geometry_without_density(tmp_path: Path) -> None:
     assert "bridge.density_kg_m3 = None" in msg
 
 
-@pytest.mark.xfail(strict=True, raises=pytest.fail.Exception,
-                   reason="BUG: [solver] grid_points is never validated (it is ignored, "
-                          "see test_grid_points_is_read_from_the_solver_table)")
 @pytest.mark.parametrize("value", ["101", "10"])
 def test_rejects_bad_grid_points(tmp_path: Path, value: str) -> None:
     msg = rejected(tmp_path, f"[solver]\ngrid_points = {value}\n")
@@ -320,16 +311,13 @@ def test_problem_settings_reject_odd_grid_points() -> None:
         ProblemSettings(grid_points=101)
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="BUG: ProblemSettings names its [contact] keys 'solver.<key>' in "
-                          "errors, so the message points at the wrong table")
 def test_rejects_negative_contact_parameter_naming_its_table(tmp_path: Path) -> None:
     msg = rejected(tmp_path, "[contact]\ncontact_band_m = -0.001\n")
     assert "contact.contact_band_m = -0.001" in msg
 
 
 def test_rejects_negative_contact_parameter(tmp_path: Path) -> None:
-    """The value is refused (only the table in the message is wrong, see the xfail above)."""
+    """The value is refused whatever the table in the message."""
     msg = rejected(tmp_path, "[contact]\ncontact_band_m = -0.001\n")
     assert "contact_band_m = -0.001" in msg
 

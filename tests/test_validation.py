@@ -1,0 +1,60 @@
+"""The validation script runs end to end and writes a complete report (reduced --quick mode)."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+SCRIPT = Path(__file__).resolve().parents[1] / "validation" / "reproduce_paper.py"
+
+HEADINGS = (
+    "# Validation report",
+    "## a. The paper's case side by side",
+    "## b. Gait against Winter's measured normal gait",
+    "## c. Sensitivity to the model parameters",
+    "## d. Analytic checks of the beam",
+    "## e. Pinocchio RNEA against hand-derived Newton–Euler",
+    "## f. A physically consistent concrete footbridge",
+    "## g. Design-code load models on the paper's beam",
+    "## Wall times",
+)
+
+
+@pytest.fixture(scope="module")
+def quick_report(tmp_path_factory) -> tuple[str, str]:
+    out = tmp_path_factory.mktemp("validation") / "REPORT.md"
+    # the subprocess inherits the environment: the installed package or PYTHONPATH
+    done = subprocess.run([sys.executable, str(SCRIPT), "--quick", "--output", str(out)],
+                          capture_output=True, text=True, timeout=300, check=False)
+    assert done.returncode == 0, done.stderr[-3000:]
+    return out.read_text(), done.stdout
+
+
+@pytest.mark.slow
+def test_quick_report_has_every_section(quick_report):
+    report, stdout = quick_report
+    for heading in HEADINGS:
+        assert heading in report, heading
+    # the tables also go to stdout
+    assert "## a. The paper's case side by side" in stdout
+
+
+@pytest.mark.slow
+def test_quick_report_has_no_missing_numbers(quick_report):
+    report, _ = quick_report
+    # whole words only: "resonance" contains "nan"
+    assert not re.search(r"\b(nan|inf)\b", report, flags=re.IGNORECASE)
+    # the paper's headline numbers sit beside ours
+    for paper_value in ("201", "162", "3.238", "0.029", "3.351"):
+        assert paper_value in report
+
+
+@pytest.mark.slow
+def test_quick_report_is_deterministic_apart_from_wall_times(quick_report):
+    report, _ = quick_report
+    # no generation date anywhere (the report must regenerate identically)
+    assert not re.search(r"\b20\d\d-\d\d-\d\d\b", report)
