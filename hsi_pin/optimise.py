@@ -38,11 +38,13 @@ class SolverSettings:
     ----------
     max_iterations : int
     tolerance : float
-        SLSQP's ``ftol`` on the scaled objective (E_m / (body weight × 0.1 m)).
+        SLSQP's ``ftol``, an absolute precision goal on the scaled objective
+        E_m / (body weight × 0.1 m): 1e-6 is 8e-5 J for an 80 kg walker,
+        far below the ~1 J by which nearby local optima differ.
     feasibility_tolerance : float
-        Largest accepted constraint violation in the rows' units (m, rad,
-        body weights): 1e-4 is a tenth of a millimetre, or 0.08 N for an
-        80 kg walker.
+        Largest accepted constraint violation in the rows' units
+        (:mod:`hsi_pin.problem`: m, rad, body weights): 1e-4 is a tenth of a
+        millimetre, or 0.08 N for an 80 kg walker.
     kkt_tolerance : float
         Largest accepted relative first-order optimality residual
         ||∇f − Jᵀλ||∞ / max(1, ||∇f||∞).
@@ -55,7 +57,7 @@ class SolverSettings:
     """
 
     max_iterations: int = 400
-    tolerance: float = 1e-8
+    tolerance: float = 1e-6
     feasibility_tolerance: float = 1e-4
     kkt_tolerance: float = 1e-3
     restarts: int = 2

@@ -164,10 +164,12 @@ class CouplingSettings:
     max_iterations : int
     tolerance : float
         Converged when max_t |a_g used − a_g produced| ≤ tolerance × max_t |a_g|.
-        Default 2.5 %: re-optimising the gait for almost the same a_g from a
-        nearby start lands on gaits about 0.3 % apart in E_m (the optimum is
-        flat) whose a_g differ by 1–2 % of its peak; below that the loop
-        measures the optimiser's resolution, not the coupling. The bridge
+        Default 1 %: re-optimising the gait for almost the same a_g from a
+        nearby start can land on gaits about 0.3 % apart in E_m (the optimum
+        is flat) whose a_g differ by up to 1–2 % of its peak, so much below
+        1 % the loop would measure the optimiser's resolution rather than
+        the coupling (with Aitken's acceleration the loop usually ends well
+        below it). The bridge
         response reported is consistent with the final gait's forces (with
         the pedestrian's mass carried in the bridge equations), up to the
         load positions, which use the a_g the gait was optimised for (a
@@ -182,7 +184,7 @@ class CouplingSettings:
     """
 
     max_iterations: int = 8
-    tolerance: float = 0.025
+    tolerance: float = 0.01
     relaxation: float = 1.0
     acceleration: str = "aitken"
 
