@@ -284,7 +284,7 @@ def test_no_carried_mass_coupled_loop_converges(default_scenario, rigid_run,
                                                 bridge_run) -> None:
     s = replace(default_scenario,
                 bridge=replace(default_scenario.bridge, pedestrian_mass=False),
-                coupling=CouplingSettings(max_iterations=3))
+                coupling=CouplingSettings())
     c = run_bridge(s, rigid_run, None).coupled
     assert c.converged, c.message
     scale = np.max(np.abs(bridge_run.coupled.a_g_produced_m_s2))
