@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 import numbers
 
+import numpy as np
+
 
 def is_real(value: object) -> bool:
     """A finite real number (``int``, ``float`` or a NumPy scalar), not a bool."""
@@ -15,3 +17,39 @@ def is_real(value: object) -> bool:
 def is_integer(value: object) -> bool:
     """An integer (``int`` or a NumPy integer), not a bool."""
     return isinstance(value, numbers.Integral) and not isinstance(value, bool)
+
+
+def positive_finite(name: str, value: object, error: type[Exception]) -> float:
+    """``value`` as a float if it is a finite number > 0, else ``error`` naming ``name``."""
+    v = float(value)  # type: ignore[arg-type]
+    if not math.isfinite(v) or v <= 0.0:
+        raise error(f"{name} must be a finite number > 0, got {value!r}")
+    return v
+
+
+def non_negative_finite(name: str, value: object, error: type[Exception]) -> float:
+    """``value`` as a float if it is a finite number >= 0, else ``error`` naming ``name``."""
+    v = float(value)  # type: ignore[arg-type]
+    if not math.isfinite(v) or v < 0.0:
+        raise error(f"{name} must be a finite number >= 0, got {value!r}")
+    return v
+
+
+def as_samples(name: str, x: object, width: int) -> np.ndarray:
+    """An (N, width) float array from (N, width) or (width,) input."""
+    arr = np.asarray(x, dtype=float)
+    if arr.ndim == 1:
+        arr = arr[None, :]
+    if arr.ndim != 2 or arr.shape[1] != width:
+        raise ValueError(f"{name} must have shape (N, {width}), got {arr.shape}")
+    return arr
+
+
+def support_acceleration(a_g: object, n: int) -> np.ndarray:
+    """Support acceleration a_g broadcast to (n,) (zeros when ``None``), finite."""
+    if a_g is None:
+        return np.zeros(n)
+    out = np.broadcast_to(np.asarray(a_g, dtype=float), (n,))
+    if not np.all(np.isfinite(out)):
+        raise ValueError("support acceleration a_g must be finite")
+    return out

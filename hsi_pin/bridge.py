@@ -40,6 +40,8 @@ from scipy.integrate import solve_ivp
 
 from hsi_pin.errors import BridgeError
 
+from ._checks import positive_finite
+
 __all__ = [
     "BeamResponse",
     "EnergyBalance",
@@ -59,13 +61,6 @@ FloatArray = NDArray[np.float64]
 # ---------------------------------------------------------------------------
 # validation helpers
 # ---------------------------------------------------------------------------
-
-
-def _positive(name: str, value: float) -> float:
-    v = float(value)
-    if not math.isfinite(v) or v <= 0.0:
-        raise BridgeError(f"{name} must be a finite number > 0, got {value!r}")
-    return v
 
 
 def _damping(name: str, value: float) -> float:
@@ -91,7 +86,7 @@ def concrete_youngs_modulus_pa(compressive_strength_pa: float) -> float:
     float
         Young's modulus in Pa.
     """
-    fc_pa = _positive("compressive_strength_pa", compressive_strength_pa)
+    fc_pa = positive_finite("compressive_strength_pa", compressive_strength_pa, BridgeError)
     return 4700.0 * math.sqrt(fc_pa / 1e6) * 1e6
 
 
@@ -129,14 +124,14 @@ class ModalBeam:
     flexural_rigidity_n_m2: float | None = None
 
     def __post_init__(self) -> None:
-        _positive("length_m", self.length_m)
-        _positive("mass_per_length_kg_m", self.mass_per_length_kg_m)
+        positive_finite("length_m", self.length_m, BridgeError)
+        positive_finite("mass_per_length_kg_m", self.mass_per_length_kg_m, BridgeError)
         freqs = tuple(float(f) for f in np.atleast_1d(self.frequencies_hz))
         ratios = tuple(float(z) for z in np.atleast_1d(self.damping_ratios))
         if len(freqs) == 0:
             raise BridgeError("frequencies_hz must list at least one mode, got none")
         for i, f in enumerate(freqs):
-            _positive(f"frequencies_hz[{i}]", f)
+            positive_finite(f"frequencies_hz[{i}]", f, BridgeError)
         if len(ratios) != len(freqs):
             raise BridgeError(
                 f"damping_ratios must have one entry per mode ({len(freqs)}), got {len(ratios)}"
@@ -144,7 +139,7 @@ class ModalBeam:
         for i, z in enumerate(ratios):
             _damping(f"damping_ratios[{i}]", z)
         if self.flexural_rigidity_n_m2 is not None:
-            _positive("flexural_rigidity_n_m2", self.flexural_rigidity_n_m2)
+            positive_finite("flexural_rigidity_n_m2", self.flexural_rigidity_n_m2, BridgeError)
         # frozen: normalise containers so that equality and hashing behave
         object.__setattr__(self, "frequencies_hz", freqs)
         object.__setattr__(self, "damping_ratios", ratios)
@@ -186,15 +181,15 @@ class ModalBeam:
         damping_ratio : float
             Damping ratio applied to every mode.
         """
-        length = _positive("length_m", length_m)
-        e = _positive("youngs_modulus_pa", youngs_modulus_pa)
-        rho = _positive("density_kg_m3", density_kg_m3)
-        b = _positive("width_m", width_m)
-        h = _positive("depth_m", depth_m)
+        length = positive_finite("length_m", length_m, BridgeError)
+        e = positive_finite("youngs_modulus_pa", youngs_modulus_pa, BridgeError)
+        rho = positive_finite("density_kg_m3", density_kg_m3, BridgeError)
+        b = positive_finite("width_m", width_m, BridgeError)
+        h = positive_finite("depth_m", depth_m, BridgeError)
         i_m4 = (
             b * h**3 / 12.0
             if second_moment_m4 is None
-            else _positive("second_moment_m4", second_moment_m4)
+            else positive_finite("second_moment_m4", second_moment_m4, BridgeError)
         )
         if isinstance(n_modes, bool) or int(n_modes) != n_modes or n_modes < 1:
             raise BridgeError(f"n_modes must be an integer >= 1, got {n_modes!r}")
@@ -657,7 +652,7 @@ def solve_rk45(
     if max_step_s is None:
         max_step = float(np.min(np.diff(t_grid)))
     else:
-        max_step = _positive("max_step_s", max_step_s)
+        max_step = positive_finite("max_step_s", max_step_s, BridgeError)
 
     def forcing(t: FloatArray) -> tuple[FloatArray, FloatArray | None]:
         idx, w = _bracket(t_grid, t)

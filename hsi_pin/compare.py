@@ -28,6 +28,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
+from hsi_pin._checks import non_negative_finite, positive_finite
 from hsi_pin.bridge import BeamResponse, ModalBeam, solve
 from hsi_pin.errors import BridgeError
 from hsi_pin.loads import (
@@ -90,20 +91,6 @@ LoadModel = MovingConstantForce | MovingFourierForce | SpringMassDamperPedestria
 # ---------------------------------------------------------------------------
 
 
-def _positive(name: str, value: float) -> float:
-    v = float(value)
-    if not math.isfinite(v) or v <= 0.0:
-        raise BridgeError(f"{name} must be a finite number > 0, got {value!r}")
-    return v
-
-
-def _non_negative(name: str, value: float) -> float:
-    v = float(value)
-    if not math.isfinite(v) or v < 0.0:
-        raise BridgeError(f"{name} must be a finite number >= 0, got {value!r}")
-    return v
-
-
 # ---------------------------------------------------------------------------
 # time grid and integrator resolution
 # ---------------------------------------------------------------------------
@@ -127,9 +114,9 @@ def crossing_time_grid_s(length_m: float, speed_m_s: float, dt_s: float) -> Floa
     ndarray, shape (N,)
         Times in s from 0 to ``L / v``, N ≥ 2.
     """
-    length = _positive("length_m", length_m)
-    speed = _positive("speed_m_s", speed_m_s)
-    dt = _positive("dt_s", dt_s)
+    length = positive_finite("length_m", length_m, BridgeError)
+    speed = positive_finite("speed_m_s", speed_m_s, BridgeError)
+    dt = positive_finite("dt_s", dt_s, BridgeError)
     crossing_s = length / speed
     # the small allowance keeps an exact multiple from gaining an extra sample
     n_steps = max(1, math.ceil(crossing_s / dt - 1e-9))
@@ -154,7 +141,7 @@ def newmark_substeps(
     int
         ``ceil(dt_s f_max steps_per_period)``, at least 1.
     """
-    dt = _positive("dt_s", dt_s)
+    dt = positive_finite("dt_s", dt_s, BridgeError)
     f_max_hz = max(beam.frequencies_hz)
     return max(1, math.ceil(dt * f_max_hz * steps_per_period - 1e-9))
 
@@ -213,7 +200,8 @@ class DesignCodeModel:
             On the crossing grid followed by the free-vibration samples.
         """
         t_s = crossing_time_grid_s(beam.length_m, speed_m_s, dt_s)
-        t_end_s = float(t_s[-1]) + _non_negative("free_vibration_s", free_vibration_s)
+        free_s = non_negative_finite("free_vibration_s", free_vibration_s, BridgeError)
+        t_end_s = float(t_s[-1]) + free_s
         if isinstance(self.load, SpringMassDamperPedestrian):
             return solve_smd_crossing(beam, self.load, speed_m_s, t_s, t_end_s=t_end_s).response
         loads = self.load.moving_loads(t_s, speed_m_s)
@@ -289,9 +277,9 @@ def design_code_models(
         For a non-positive mass or pacing frequency, a pacing frequency outside
         a DLF set's range, or an unknown ``smd_walking_force``.
     """
-    mass = _positive("mass_kg", mass_kg)
-    pacing = _positive("pacing_hz", pacing_hz)
-    gravity = _positive("gravity_m_s2", gravity_m_s2)
+    mass = positive_finite("mass_kg", mass_kg, BridgeError)
+    pacing = positive_finite("pacing_hz", pacing_hz, BridgeError)
+    gravity = positive_finite("gravity_m_s2", gravity_m_s2, BridgeError)
     for name, (lo, hi) in _PACING_RANGE_HZ.items():
         # checked here so that the message names this function's parameter
         if not lo <= pacing <= hi:
@@ -559,11 +547,11 @@ def compare_models(
         ``free_vibration_s``, a predictive response of another beam or a
         predictive name that repeats a design-code model's.
     """
-    mass = _positive("mass_kg", mass_kg)
-    pacing = _positive("pacing_hz", pacing_hz)
-    speed = _positive("speed_m_s", speed_m_s)
-    free_s = _non_negative("free_vibration_s", free_vibration_s)
-    dt = _positive("dt_s", dt_s)
+    mass = positive_finite("mass_kg", mass_kg, BridgeError)
+    pacing = positive_finite("pacing_hz", pacing_hz, BridgeError)
+    speed = positive_finite("speed_m_s", speed_m_s, BridgeError)
+    free_s = non_negative_finite("free_vibration_s", free_vibration_s, BridgeError)
+    dt = positive_finite("dt_s", dt_s, BridgeError)
     models = design_code_models(mass, pacing)
     predictive = dict(predictive or {})
     taken = {m.name for m in models}

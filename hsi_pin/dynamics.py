@@ -34,25 +34,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from ._checks import as_samples, support_acceleration
 from .walker import BASE_JOINTS, JOINTS, LINKS, POINTS, SIDES, Walker
-
-
-def _as_samples(name: str, x: np.ndarray, width: int) -> np.ndarray:
-    x = np.asarray(x, dtype=float)
-    if x.ndim == 1:
-        x = x[None, :]
-    if x.ndim != 2 or x.shape[1] != width:
-        raise ValueError(f"{name} must have shape (N, {width}), got {x.shape}")
-    return x
-
-
-def _support(a_g: np.ndarray | float | None, n: int) -> np.ndarray:
-    if a_g is None:
-        return np.zeros(n)
-    a_g = np.broadcast_to(np.asarray(a_g, dtype=float), (n,))
-    if not np.all(np.isfinite(a_g)):
-        raise ValueError("support acceleration a_g must be finite")
-    return a_g
 
 
 def gravity_vector(g_m_s2: float, a_g_m_s2: float) -> np.ndarray:
@@ -84,14 +67,14 @@ def rnea(
         Generalised forces in Pinocchio's convention and q layout.
     """
     model = walker.model
-    q = _as_samples("q", q, model.nq)
-    v = _as_samples("v", v, model.nv)
-    a = _as_samples("a", a, model.nv)
+    q = as_samples("q", q, model.nq)
+    v = as_samples("v", v, model.nv)
+    a = as_samples("a", a, model.nv)
     n = q.shape[0]
     if v.shape[0] != n or a.shape[0] != n:
         raise ValueError(f"q, v, a must have the same number of samples, got {n}, "
                          f"{v.shape[0]}, {a.shape[0]}")
-    a_g = _support(a_g, n)
+    a_g = support_acceleration(a_g, n)
     data = model.createData()
     g0 = -model.gravity.linear[2]
     gravity = model.gravity.copy()  # model.gravity is a reference into the model
@@ -204,7 +187,7 @@ def joint_torques(
         origin) that the feet did *not* supply. Zero when the foot forces
         balance the motion.
     """
-    q = _as_samples("q", q, walker.model.nq)
+    q = as_samples("q", q, walker.model.nq)
     n = q.shape[0]
     foot_force_n = np.asarray(foot_force_n, dtype=float).reshape(n, 2, 2)
     foot_point_m = np.asarray(foot_point_m, dtype=float).reshape(n, 2, 2)
@@ -230,7 +213,7 @@ def kinematics(walker: Walker, q: np.ndarray) -> dict[str, np.ndarray]:
         (N,) joint angle in hsi_pin's sign (about +y), rad.
     """
     model = walker.model
-    q = _as_samples("q", q, model.nq)
+    q = as_samples("q", q, model.nq)
     data = model.createData()
     n = q.shape[0]
     out: dict[str, np.ndarray] = {}

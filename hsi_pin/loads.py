@@ -27,6 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import solve_ivp
 
+from hsi_pin._checks import positive_finite
 from hsi_pin.bridge import BeamResponse, ModalBeam, MovingLoads
 from hsi_pin.errors import BridgeError
 
@@ -46,13 +47,6 @@ FloatArray = NDArray[np.float64]
 
 #: Acceleration of gravity used by default, m/s².
 STANDARD_GRAVITY_M_S2 = 9.81
-
-
-def _positive(name: str, value: float) -> float:
-    v = float(value)
-    if not math.isfinite(v) or v <= 0.0:
-        raise BridgeError(f"{name} must be a finite number > 0, got {value!r}")
-    return v
 
 
 def _time_grid(t_s: ArrayLike) -> FloatArray:
@@ -115,7 +109,7 @@ def young_2001_dlfs(pacing_frequency_hz: float) -> tuple[float, ...]:
     pacing_frequency_hz : float
         Step frequency f_p in Hz, 1 ≤ f_p ≤ 2.8.
     """
-    fp = _positive("pacing_frequency_hz", pacing_frequency_hz)
+    fp = positive_finite("pacing_frequency_hz", pacing_frequency_hz, BridgeError)
     if not 1.0 <= fp <= 2.8:
         raise BridgeError(
             f"pacing_frequency_hz for Young (2001) DLFs must lie in [1.0, 2.8] Hz, got {fp}"
@@ -143,7 +137,7 @@ def iso_10137_dlfs(pacing_frequency_hz: float) -> tuple[float, ...]:
     pacing_frequency_hz : float
         Step frequency f_p in Hz, 1.2 ≤ f_p ≤ 2.4.
     """
-    fp = _positive("pacing_frequency_hz", pacing_frequency_hz)
+    fp = positive_finite("pacing_frequency_hz", pacing_frequency_hz, BridgeError)
     if not 1.2 <= fp <= 2.4:
         raise BridgeError(
             f"pacing_frequency_hz for ISO 10137 DLFs must lie in [1.2, 2.4] Hz, got {fp}"
@@ -225,8 +219,8 @@ class MovingConstantForce(_MovingPointForce):
     gravity_m_s2: float = STANDARD_GRAVITY_M_S2
 
     def __post_init__(self) -> None:
-        _positive("mass_kg", self.mass_kg)
-        _positive("gravity_m_s2", self.gravity_m_s2)
+        positive_finite("mass_kg", self.mass_kg, BridgeError)
+        positive_finite("gravity_m_s2", self.gravity_m_s2, BridgeError)
 
     def force_down_n(self, t_s: ArrayLike) -> FloatArray:
         """Force on the deck in N (downward) at times ``t_s``: always ``G``."""
@@ -261,9 +255,9 @@ class MovingFourierForce(_MovingPointForce):
     source: str = ""
 
     def __post_init__(self) -> None:
-        _positive("mass_kg", self.mass_kg)
-        _positive("pacing_frequency_hz", self.pacing_frequency_hz)
-        _positive("gravity_m_s2", self.gravity_m_s2)
+        positive_finite("mass_kg", self.mass_kg, BridgeError)
+        positive_finite("pacing_frequency_hz", self.pacing_frequency_hz, BridgeError)
+        positive_finite("gravity_m_s2", self.gravity_m_s2, BridgeError)
         dlfs = tuple(float(a) for a in self.dlfs)
         phases = tuple(float(p) for p in self.phases_rad)
         if len(phases) != len(dlfs):
@@ -367,14 +361,14 @@ class SpringMassDamperPedestrian:
     gravity_m_s2: float = STANDARD_GRAVITY_M_S2
 
     def __post_init__(self) -> None:
-        _positive("mass_kg", self.mass_kg)
-        _positive("frequency_hz", self.frequency_hz)
-        _positive("gravity_m_s2", self.gravity_m_s2)
+        positive_finite("mass_kg", self.mass_kg, BridgeError)
+        positive_finite("frequency_hz", self.frequency_hz, BridgeError)
+        positive_finite("gravity_m_s2", self.gravity_m_s2, BridgeError)
         z = float(self.damping_ratio)
         if not math.isfinite(z) or not 0.0 <= z < 1.0:
             raise BridgeError(f"damping_ratio must lie in [0, 1), got {self.damping_ratio!r}")
         if self.modal_mass_kg is not None:
-            _positive("modal_mass_kg", self.modal_mass_kg)
+            positive_finite("modal_mass_kg", self.modal_mass_kg, BridgeError)
 
     @property
     def smd_mass_kg(self) -> float:

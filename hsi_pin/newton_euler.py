@@ -52,6 +52,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._checks import as_samples, support_acceleration
 from .walker import BASE_JOINTS, JOINTS, POINTS, SIDES, PlanarBody
 
 __all__ = [
@@ -84,24 +85,6 @@ def _perp(r: np.ndarray) -> np.ndarray:
 def _cross(r: np.ndarray, f: np.ndarray) -> np.ndarray:
     """(r × F)_y = r_z F_x − r_x F_z, shape (N,)."""
     return r[..., 1] * f[..., 0] - r[..., 0] * f[..., 1]
-
-
-def _as_samples(name: str, x: np.ndarray, width: int) -> np.ndarray:
-    x = np.asarray(x, dtype=float)
-    if x.ndim == 1:
-        x = x[None, :]
-    if x.ndim != 2 or x.shape[1] != width:
-        raise ValueError(f"{name} must have shape (N, {width}), got {x.shape}")
-    return x
-
-
-def _support(a_g: np.ndarray | float | None, n: int) -> np.ndarray:
-    if a_g is None:
-        return np.zeros(n)
-    a_g = np.broadcast_to(np.asarray(a_g, dtype=float), (n,))
-    if not np.all(np.isfinite(a_g)):
-        raise ValueError("support acceleration a_g must be finite")
-    return a_g
 
 
 def _order(body: PlanarBody) -> list[tuple[str, str | None]]:
@@ -235,10 +218,10 @@ def kinematics(
     (u_z, −u_x).
     """
     nq = len(body.q_index)
-    q = _as_samples("q", q, nq)
+    q = as_samples("q", q, nq)
     n = q.shape[0]
-    v = np.zeros_like(q) if v is None else _as_samples("v", v, nq)
-    a = np.zeros_like(q) if a is None else _as_samples("a", a, nq)
+    v = np.zeros_like(q) if v is None else as_samples("v", v, nq)
+    a = np.zeros_like(q) if a is None else as_samples("a", a, nq)
     if v.shape[0] != n or a.shape[0] != n:
         raise ValueError(f"q, v, a must have the same number of samples, got {n}, "
                          f"{v.shape[0]}, {a.shape[0]}")
@@ -373,11 +356,11 @@ def _prepare(
     a_g: np.ndarray | float | None,
 ) -> tuple[PlanarKinematics, np.ndarray, int]:
     nq = len(body.q_index)
-    q = _as_samples("q", q, nq)
-    v = _as_samples("v", v, nq)
-    a = _as_samples("a", a, nq)
+    q = as_samples("q", q, nq)
+    v = as_samples("v", v, nq)
+    a = as_samples("a", a, nq)
     kin = kinematics(body, q, v, a)
-    return kin, _support(a_g, q.shape[0]), q.shape[0]
+    return kin, support_acceleration(a_g, q.shape[0]), q.shape[0]
 
 
 def base_wrench(

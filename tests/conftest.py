@@ -21,6 +21,22 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="session")
+def walker():
+    """The built-in walker (shared: loading is cheap, but a URDF parse per test is not)."""
+    from hsi_pin import load_walker
+
+    return load_walker()
+
+
+@pytest.fixture(scope="session")
+def body(walker):
+    """The built-in walker's Pinocchio-free planar parameters."""
+    from hsi_pin.walker import planar_body
+
+    return planar_body(walker)
+
+
+@pytest.fixture(scope="session")
 def repo_root() -> Path:
     """The repository checkout (committed models/, examples/)."""
     return REPO_ROOT

@@ -36,16 +36,6 @@ from hsi_pin.walker import BASE_JOINTS, JOINTS, load_walker, planar_body
 IMPLS = ("pinocchio", "newton_euler")
 
 
-@pytest.fixture(scope="module")
-def walker():
-    return load_walker()
-
-
-@pytest.fixture(scope="module")
-def body(walker):
-    return planar_body(walker)
-
-
 def base_wrench(impl, walker, body, q, v, a, a_g=None):
     if impl == "pinocchio":
         return dynamics.base_wrench(walker, q, v, a, a_g)

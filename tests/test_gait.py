@@ -28,19 +28,9 @@ import pytest
 from hsi_pin import newton_euler
 from hsi_pin.errors import ScenarioError
 from hsi_pin.gait import SERIES, GaitBasis, GaitParameters
-from hsi_pin.walker import JOINTS, LEG_JOINTS, SIDES, load_walker, planar_body
+from hsi_pin.walker import JOINTS, LEG_JOINTS, SIDES
 
 EXACT = 1e-12
-
-
-@pytest.fixture(scope="module")
-def walker():
-    return load_walker()
-
-
-@pytest.fixture(scope="module")
-def body(walker):
-    return planar_body(walker)
 
 
 def basis_for(body, **kw) -> GaitBasis:

@@ -39,16 +39,6 @@ def rel_error(a: np.ndarray, b: np.ndarray) -> float:
 
 
 @pytest.fixture(scope="module")
-def walker():
-    return load_walker()
-
-
-@pytest.fixture(scope="module")
-def body(walker):
-    return planar_body(walker)
-
-
-@pytest.fixture(scope="module")
 def states(walker):
     return random_states(walker, 120, seed=3)
 

@@ -36,14 +36,9 @@ from hsi_pin.errors import ScenarioError
 from hsi_pin.gait import GaitParameters
 from hsi_pin.optimise import SolverSettings, initial_guess, optimise_gait
 from hsi_pin.problem import GaitProblem
-from hsi_pin.walker import JOINTS, SIDES, load_walker, planar_body
+from hsi_pin.walker import JOINTS, SIDES, planar_body
 
 FEAS = 1e-4
-
-
-@pytest.fixture(scope="module")
-def walker():
-    return load_walker()
 
 
 @pytest.fixture(scope="module")

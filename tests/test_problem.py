@@ -41,21 +41,11 @@ from hsi_pin.errors import ScenarioError
 from hsi_pin.gait import SERIES, GaitBasis, GaitParameters
 from hsi_pin.optimise import initial_guess
 from hsi_pin.problem import GaitProblem, ProblemSettings
-from hsi_pin.walker import JOINTS, SIDES, load_walker, planar_body
+from hsi_pin.walker import JOINTS, SIDES, planar_body
 
 FD_STEP = 1e-7
 FD_RTOL = 1e-6
 ALGEBRA_RTOL = 1e-9
-
-
-@pytest.fixture(scope="module")
-def walker():
-    return load_walker()
-
-
-@pytest.fixture(scope="module")
-def body(walker):
-    return planar_body(walker)
 
 
 def make_problem(walker, kind: str) -> GaitProblem:

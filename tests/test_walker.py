@@ -324,11 +324,6 @@ def _upright(walker):
     return q
 
 
-@pytest.fixture(scope="module")
-def walker():
-    return load_walker()
-
-
 def test_zero_pose_stands_upright(walker):
     f = _frames(walker, _upright(walker))
     for side in ("l", "r"):
