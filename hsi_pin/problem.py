@@ -39,9 +39,9 @@ length x_ankle(T) − x_ankle(0) = V T and periodicity hold by construction
 of the basis (tested).
 
 Derivatives are exact: Pinocchio's ``computeRNEADerivatives`` and frame
-Jacobians per sample, carried through the algebra above by forward-mode
-differentiation over the 3·nq sample inputs (:class:`Jet`), then through the
-affine Fourier maps.
+Jacobians per sample, chained through the affine Fourier maps to the
+coefficients, then carried through the algebra above by forward-mode
+differentiation (:class:`Jet`).
 """
 
 from __future__ import annotations
@@ -108,10 +108,11 @@ class ProblemSettings:
 
 
 class Jet:
-    """Values over N samples with their derivatives wrt the per-sample inputs.
+    """Values over N samples with their derivatives with respect to the coefficients.
 
-    ``val`` has shape (N,), ``jac`` (N, m). Only the operations the gait
-    algebra needs are defined; constants are (N,) arrays or scalars.
+    ``val`` has shape (N,), ``jac`` (N, nc): row k is d val_k / dc. Only the
+    operations the gait algebra needs are defined; constants are (N,) arrays
+    or scalars.
     """
 
     __slots__ = ("jac", "val")
@@ -157,8 +158,9 @@ class Jet:
 class Evaluation:
     """Everything computed at one coefficient vector (per grid sample).
 
-    Attributes hold :class:`Jet` quantities (derivatives wrt the per-sample
-    inputs) and plain arrays; see :meth:`GaitProblem.evaluate`.
+    Attributes hold :class:`Jet` quantities (values per sample with their
+    derivatives with respect to the coefficients) and plain arrays; see
+    :meth:`GaitProblem.evaluate`.
     """
 
     coeffs: np.ndarray
@@ -245,8 +247,10 @@ class GaitProblem:
         self.weight_n = walker.total_mass_kg * GRAVITY_M_S2
         self.schedules = {side: foot_schedule(gait, self.t_s, side) for side in SIDES}
         maps, self.offsets = self.basis.kinematics_maps(self.t_s)
-        # (N, 3 nq, nc): d(q, v, a)_k / dc
-        self.dx_dc = np.concatenate([maps[0], maps[1], maps[2]], axis=1)
+        # (grid_points, 3 nq, nc): d(q, v, a)_k / dc on the first cycle
+        per = self.settings.grid_points
+        self._dx_dc_first = np.concatenate([maps[0][:per], maps[1][:per], maps[2][:per]],
+                                           axis=1)
         self._maps = maps
         self._data = walker.model.createData()
         limits = self.settings.joint_limits_rad
@@ -278,7 +282,7 @@ class GaitProblem:
         return SIDES
 
     def evaluate(self, coeffs: np.ndarray) -> Evaluation:
-        """All per-sample quantities and their per-sample derivatives at ``coeffs``."""
+        """All per-sample quantities and their derivatives (wrt the coefficients) at ``coeffs``."""
         coeffs = np.asarray(coeffs, dtype=float)
         key = coeffs.tobytes()
         if self._cache is not None and self._cache[0] == key:
@@ -287,17 +291,13 @@ class GaitProblem:
         q = self._maps[0] @ coeffs + self.offsets[0]
         v = self._maps[1] @ coeffs + self.offsets[1]
         a = self._maps[2] @ coeffs + self.offsets[2]
-        n, nq = q.shape
-        m = 3 * nq
         tau, dtau, pos, dpos = self._cycle_dynamics(q, v, a)
         qi = walker.q_index
+        dq_dc, dv_dc = self._maps[0], self._maps[1]
         wrench = [Jet(tau[:, qi[b]], dtau[:, qi[b]]) for b in BASE_JOINTS]
         fx, fz, m_h = wrench
-        eye = np.zeros((n, m))
-        hx = Jet(q[:, qi["base_x"]], eye.copy())
-        hx.jac[:, qi["base_x"]] = 1.0
-        hz = Jet(q[:, qi["base_z"]], eye.copy())
-        hz.jac[:, qi["base_z"]] = 1.0
+        hx = Jet(q[:, qi["base_x"]], dq_dc[:, qi["base_x"]])
+        hz = Jet(q[:, qi["base_z"]], dq_dc[:, qi["base_z"]])
         # moment about the world origin: M_O = M_h + (h × F)_y = M_h + h_z Fx − h_x Fz
         m_o = m_h + hz * fx - hx * fz
         points = {name: [Jet(pos[name][:, i], dpos[name][:, i]) for i in range(2)]
@@ -330,9 +330,7 @@ class GaitProblem:
             # (r × F)_y = r_z F_x − r_x F_z with r = (c − p_x, −p_z)
             ext = -(jz * foot_fx[side]) + jx * foot_fz[side] - cop_moment[side]
             torques[jname] = free - ext
-            w = np.zeros((n, m))
-            w[:, nq + qi[jname]] = sign
-            omega[jname] = Jet(sign * v[:, qi[jname]], w)
+            omega[jname] = Jet(sign * v[:, qi[jname]], sign * dv_dc[:, qi[jname]])
             power[jname] = torques[jname] * omega[jname]
         ev = Evaluation(coeffs.copy(), q, v, a, wrench, points, joints_pos, torques, omega,
                         power, foot_fx, foot_fz, cop_moment, g_off, ref, lo, hi)
@@ -364,7 +362,7 @@ class GaitProblem:
         dgrav = np.empty((per, nq, nq))
         upper = np.empty((per, nq, nq))
         pos = {name: np.empty((per, 2)) for name in names}
-        dpos = {name: np.zeros((per, 2, m)) for name in names}
+        dpos = {name: np.zeros((per, 2, nq)) for name in names}
         saved = model.gravity.copy()
         lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
         try:
@@ -382,32 +380,32 @@ class GaitProblem:
                 pin.updateFramePlacements(model, data)
                 for name, fid in point_fids.items():
                     pos[name][k] = data.oMf[fid].translation[[0, 2]]
-                    dpos[name][k, :, :nq] = pin.getFrameJacobian(model, data, fid, lwa)[[0, 2]]
+                    dpos[name][k] = pin.getFrameJacobian(model, data, fid, lwa)[[0, 2]]
                 for name, jid in joint_ids.items():
                     pos[name][k] = data.oMi[jid].translation[[0, 2]]
-                    dpos[name][k, :, :nq] = pin.getJointJacobian(model, data, jid, lwa)[[0, 2]]
+                    dpos[name][k] = pin.getJointJacobian(model, data, jid, lwa)[[0, 2]]
         finally:
             model.gravity = saved
         triu = np.triu(upper)
         dtau[:, :, 2 * nq :] = triu + np.swapaxes(np.triu(upper, 1), 1, 2)
+        # chain to the coefficients once per grid phase: the Fourier maps of a
+        # later cycle equal those of the first
+        dx_dc = self._dx_dc_first
+        dq_dc = dx_dc[:, :nq]
+        dtau = np.einsum("kim,kmc->kic", dtau, dx_dc)
         reps = self.cycles
         tau, dtau = np.tile(tau, (reps, 1)), np.tile(dtau, (reps, 1, 1))
         if self._moving_support:
             scale = self.a_g / GRAVITY_M_S2
             tau += scale[:, None] * np.tile(grav, (reps, 1))
-            dtau[:, :, :nq] += scale[:, None, None] * np.tile(dgrav, (reps, 1, 1))
+            dgrav = np.einsum("kij,kjc->kic", dgrav, dq_dc)
+            dtau += scale[:, None, None] * np.tile(dgrav, (reps, 1, 1))
         shift = self.gait.stride_m * np.repeat(np.arange(reps), per)
         for name in names:
             pos[name] = np.tile(pos[name], (reps, 1))
             pos[name][:, 0] += shift
-            dpos[name] = np.tile(dpos[name], (reps, 1, 1))
+            dpos[name] = np.tile(np.einsum("kij,kjc->kic", dpos[name], dq_dc), (reps, 1, 1))
         return tau, dtau, pos, dpos
-
-    def _to_coeffs(self, jac: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
-        """Chain per-sample derivatives (N, m) through the Fourier maps → (N or len(rows), nc)."""
-        if rows is None:
-            return np.einsum("km,kmc->kc", jac, self.dx_dc)
-        return np.einsum("km,kmc->kc", jac[rows], self.dx_dc[rows])
 
     # ------------------------------------------------------------------
     @property
@@ -440,7 +438,7 @@ class GaitProblem:
         ev = self.evaluate(coeffs)
         eps = self.settings.power_smoothing_w
         jac = sum(p.smooth_abs(eps).jac for p in ev.power.values())
-        grad = self.cost_weights @ self._to_coeffs(jac)
+        grad = self.cost_weights @ jac
         return grad * self.dt_s / self.costed_cycles / self.cost_scale
 
     # ------------------------------------------------------------------
@@ -460,11 +458,10 @@ class GaitProblem:
                 # the anchor sample has its own Fourier maps: chain each side separately
                 anchor = jet.anchor[rows]
                 values.append(jet.sign * (jet.x.val[rows] - jet.x.val[anchor]) + jet.offset[rows])
-                jacs.append(jet.sign * (self._to_coeffs(jet.x.jac, rows)
-                                        - self._to_coeffs(jet.x.jac, anchor)))
+                jacs.append(jet.sign * (jet.x.jac[rows] - jet.x.jac[anchor]))
             else:
                 values.append(jet.val[rows])
-                jacs.append(self._to_coeffs(jet.jac, rows))
+                jacs.append(jet.jac[rows])
             blocks.append(ConstraintBlock(name, slice(start, start + rows.size)))
             start += rows.size
         out = (np.concatenate(values), np.vstack(jacs))
@@ -475,18 +472,15 @@ class GaitProblem:
     def _constraint_terms(self, ev: Evaluation):
         """(name, Jet, mask of samples) for each family of rows, all scaled to be ≥ 0."""
         s = self.settings
-        n = self.t_s.size
         first = self.first_cycle
         walker = self.walker
-        nq = walker.nq
         for side in self.kinematic_sides:
             for kind in JOINT_KINDS:
                 jname = f"{kind}_{side}"
                 lo, hi = self.joint_limits_rad[kind]
                 idx = walker.q_index[jname]
-                jac = np.zeros((n, 3 * nq))
-                jac[:, idx] = walker.axis_sign[jname]
-                angle = Jet(walker.axis_sign[jname] * ev.q[:, idx], jac)
+                sign = walker.axis_sign[jname]
+                angle = Jet(sign * ev.q[:, idx], sign * self._maps[0][:, idx])
                 yield f"{jname} above lower limit", angle - lo, first
                 yield f"{jname} below upper limit", hi - angle, first
         bw = 1.0 / self.weight_n
