@@ -43,7 +43,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .bridge import BeamResponse, ModalBeam, MovingLoads, solve
-from .errors import SolverError
 from .gait import GaitParameters
 from .optimise import GaitSolution, Progress, SolverSettings, optimise_gait, stderr_progress
 from .problem import Evaluation, GaitProblem, ProblemSettings
@@ -138,6 +137,8 @@ class CoupledResult:
         The a_g the final gait was optimised for, and the one its loads produce.
     residual : float
         max|produced − used| / max|produced|.
+    tolerance : float
+        The residual the loop had to reach (``CouplingSettings.tolerance``).
     converged : bool
         Gait optimisations converged and the residual is within tolerance.
     history : list of dict
@@ -153,6 +154,7 @@ class CoupledResult:
     a_g_used_m_s2: np.ndarray
     a_g_produced_m_s2: np.ndarray
     residual: float
+    tolerance: float
     converged: bool
     plan: CrossingPlan
     x_entry_m: float
@@ -269,9 +271,9 @@ def solve_coupled(
     return CoupledResult(
         solution=solution, problem=problem, loads=loads, response=response,
         a_g_used_m_s2=a_used, a_g_produced_m_s2=a_prod, residual=residual,
-        converged=converged, plan=plan, x_entry_m=x_entry, history=history,
+        tolerance=coupling.tolerance, converged=converged, plan=plan, x_entry_m=x_entry,
+        history=history,
         energy_by_cycle_j=problem.energy_by_cycle_j(coeffs), message=message)
 
 
-__all__ = ["CoupledResult", "CrossingPlan", "SolverError", "bridge_response", "foot_loads",
-           "solve_coupled"]
+__all__ = ["CoupledResult", "CrossingPlan", "bridge_response", "foot_loads", "solve_coupled"]

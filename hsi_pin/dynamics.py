@@ -123,6 +123,18 @@ def wrench_about(wrench: np.ndarray, origin_m: np.ndarray, point_m: np.ndarray) 
     return out
 
 
+def _feet(name: str, x: np.ndarray, n: int) -> np.ndarray:
+    x = np.asarray(x, dtype=float)
+    if x.shape == (2, 2):
+        x = np.broadcast_to(x, (n, 2, 2))
+    if x.shape != (n, 2, 2):
+        raise ValueError(f"{name} must have shape (N, 2, 2) = ({n}, 2, 2) [sample, foot "
+                         f"(left, right), (x, z)], got {x.shape}")
+    if not np.all(np.isfinite(x)):
+        raise ValueError(f"{name} must be finite")
+    return x
+
+
 def foot_fext(
     walker: Walker,
     q: np.ndarray,
@@ -189,8 +201,8 @@ def joint_torques(
     """
     q = as_samples("q", q, walker.model.nq)
     n = q.shape[0]
-    foot_force_n = np.asarray(foot_force_n, dtype=float).reshape(n, 2, 2)
-    foot_point_m = np.asarray(foot_point_m, dtype=float).reshape(n, 2, 2)
+    foot_force_n = _feet("foot_force_n", foot_force_n, n)
+    foot_point_m = _feet("foot_point_m", foot_point_m, n)
     tau = rnea(walker, q, v, a, a_g, foot_fext(walker, q, foot_force_n, foot_point_m))
     torques = np.stack(
         [tau[:, walker.q_index[j]] * walker.axis_sign[j] for j in JOINTS], axis=1

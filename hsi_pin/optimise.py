@@ -26,7 +26,7 @@ from ._checks import is_integer, is_real
 from .errors import ScenarioError
 from .gait import GaitBasis
 from .problem import GaitProblem
-from .walker import JOINTS, SIDES
+from .walker import SIDES
 from .winter import winter_gait
 
 
@@ -307,4 +307,4 @@ def optimise_gait(
     )
 
 
-__all__ = ["JOINTS", "GaitSolution", "SolverSettings", "initial_guess", "optimise_gait"]
+__all__ = ["GaitSolution", "SolverSettings", "initial_guess", "optimise_gait"]

@@ -295,7 +295,7 @@ def bridge_summary(rigid: RigidRun, bridge: BridgeRun) -> dict[str, object]:
         "peak_midspan_acceleration_m_s2": float(
             np.max(np.abs(table["midspan_acceleration_m_s2"]))),
         "self_consistency_residual": c.residual,
-        "self_consistency_tolerance": None,
+        "self_consistency_tolerance": c.tolerance,
         "coupling_history": c.history,
         "gait_iterations": c.solution.iterations,
         "max_constraint_violation": c.solution.max_violation,
@@ -338,7 +338,6 @@ def summary(scenario: Scenario, rigid: RigidRun, bridge: BridgeRun | None,
     }
     if bridge is not None:
         hsi = bridge_summary(rigid, bridge)
-        hsi["self_consistency_tolerance"] = scenario.coupling.tolerance
         out["iterations"] = iterations + sum(
             int(h["gait_iterations"]) for h in bridge.coupled.history)
         out["hsi"] = hsi

@@ -49,13 +49,24 @@ def comfort_class(peak_acceleration_m_s2: float) -> tuple[str, str]:
 
 
 def running_rms(t_s: np.ndarray, signal: np.ndarray, window_s: float = 1.0) -> np.ndarray:
-    """Running RMS over a centred window (default 1 s) on a uniform grid."""
+    """Running RMS over a centred window (default 1 s) on a uniform grid.
+
+    Only whole windows count: within half a window of either end of the
+    record the value is NaN (a window cut by the record would be biased, low
+    with zero padding or noisy without). A record shorter than the window
+    gets the RMS of the whole record everywhere.
+    """
     t_s = np.asarray(t_s, dtype=float)
     signal = np.asarray(signal, dtype=float)
     dt = float(np.median(np.diff(t_s)))
     width = max(1, round(window_s / dt))
-    kernel = np.ones(width) / width
-    return np.sqrt(np.convolve(signal**2, kernel, mode="same"))
+    if width >= signal.size:
+        return np.full(signal.size, np.sqrt(np.mean(signal**2)))
+    whole = np.convolve(signal**2, np.ones(width) / width, mode="valid")
+    out = np.full(signal.size, np.nan)
+    start = (width - 1) // 2
+    out[start : start + whole.size] = np.sqrt(whole)
+    return out
 
 
 @dataclass(frozen=True)
@@ -99,7 +110,7 @@ def verdict(t_s: np.ndarray, acceleration_m_s2: np.ndarray) -> Verdict:
     name, text = comfort_class(peak)
     return Verdict(
         peak_acceleration_m_s2=peak,
-        max_rms_1s_m_s2=float(np.max(running_rms(t_s, acc))),
+        max_rms_1s_m_s2=float(np.nanmax(running_rms(t_s, acc))),
         comfort_class=name,
         comfort_description=text,
         en1990_limit_m_s2=EN1990_VERTICAL_LIMIT_M_S2,

@@ -213,7 +213,8 @@ def load_walker(
         Naming the file and the link or joint at fault: missing links, joints
         or points; a joint that is not revolute about ±y or not between the
         expected links; geometry off the x–z plane; a non-positive mass or a
-        non-positive-definite inertia; a base joint in the file.
+        non-positive-definite inertia; a base joint or a world link in the
+        file.
     """
     if urdf is None:
         urdf = default_urdf_path()
@@ -229,7 +230,7 @@ def load_walker(
     def user(name: str) -> str:
         return name_map.get(name, name)
 
-    urdf_model, _ = _parse(urdf, source)
+    urdf_model, root = _parse(urdf, source)
 
     moving = [urdf_model.names[j] for j in range(1, urdf_model.njoints)]
     expected_joints = {user(j) for j in JOINTS}
@@ -253,6 +254,12 @@ def load_walker(
             kind = "point (a link on a fixed joint)" if link in POINTS else "link"
             mapped = f" (mapped to {user(link)!r})" if user(link) != link else ""
             raise _fail(source, f"missing {kind} {link!r}{mapped}")
+    children = {c.get("link") for j in root.iter("joint") for c in j.iter("child")}
+    roots = [link.get("name") for link in root.iter("link") if link.get("name") not in children]
+    if roots != [user("hat")]:
+        raise _fail(source, f"the root link is {roots[0] if roots else None!r}, expected "
+                    f"{user('hat')!r}: the HAT tops the tree and the file has no world link "
+                    "(hsi_pin adds the sagittal base in code)")
     root_frame = body_frame(urdf_model, user("hat"))
     if urdf_model.frames[root_frame].parentJoint != 0:
         raise _fail(source, f"link {user('hat')!r} must be the root link of the URDF "
@@ -276,7 +283,10 @@ def load_walker(
             raise _fail(source, f"joint {user(jname)!r} is revolute about "
                         f"{short[-1].lower()}, expected an axis along ±y")
         else:
-            raise _fail(source, f"joint {user(jname)!r} is {short}, expected revolute about ±y")
+            kind = {"JointModelP": "prismatic", "JointModelPrismaticUnaligned": "prismatic"}
+            name = next((v for k, v in kind.items() if short.startswith(k)), short)
+            raise _fail(source, f"joint {user(jname)!r} is {name} ({short}), expected "
+                        "revolute about ±y")
         axis_sign[jname] = sign
         parent_link, child_link = CHAIN[jname]
         child_frame = body_frame(urdf_model, user(child_link))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from hsi_pin import load_walker
 from hsi_pin.crosscheck import random_states
@@ -37,3 +38,12 @@ def test_standing_pose_geometry():
     np.testing.assert_allclose(k["heel_l"][0, 1], k["toe_l"][0, 1], atol=1e-12)
     assert k["toe_l"][0, 0] > 0 > k["heel_l"][0, 0]
     np.testing.assert_allclose(-k["heel_l"][0, 1], (0.245 + 0.246 + 0.039) * 1.75, rtol=1e-9)
+
+
+def test_foot_force_shape_error_names_the_argument():
+    from hsi_pin.dynamics import joint_torques
+
+    walker = load_walker()
+    z = np.zeros((4, walker.nq))
+    with pytest.raises(ValueError, match=r"foot_force_n must have shape \(N, 2, 2\)"):
+        joint_torques(walker, z, z, z, np.zeros((4, 2)), np.zeros((4, 2, 2)))

@@ -65,15 +65,14 @@ def test_running_rms_of_a_sine(frequency_hz: float, amplitude: float) -> None:
     The 1 s window holds an integer number of periods of these sines, so the
     discrete mean of sin² over it is 1/2 up to round-off; 1e-3 (relative)
     leaves room for the one-sample asymmetry of an even-width centred window.
-    Only the interior is checked: within half a window of the ends the
-    window is zero-padded.
+    Within half a window of the ends there is no whole window: NaN.
     """
     dt = 1e-3
     t = np.arange(0.0, 6.0, dt)
     rms = running_rms(t, amplitude * np.sin(2 * np.pi * frequency_hz * t), window_s=1.0)
     interior = (t > 0.6) & (t < t[-1] - 0.6)
     np.testing.assert_allclose(rms[interior], amplitude / math.sqrt(2), rtol=1e-3)
-    assert np.all(rms <= amplitude / math.sqrt(2) * (1 + 1e-3))  # the padded ends are lower
+    assert np.all(np.isnan(rms[t < 0.49])) and np.all(np.isnan(rms[t > t[-1] - 0.49]))
 
 
 def test_running_rms_of_a_constant() -> None:
@@ -111,3 +110,15 @@ def test_verdict_en1990_limit(peak: float, ok: bool) -> None:
     assert v.peak_acceleration_m_s2 == pytest.approx(peak)
     assert v.en1990_ok is ok
     assert ("meets" if ok else "exceeds") in v.line()
+
+
+def test_running_rms_counts_whole_windows_only():
+    """Where a whole window fits the RMS of a constant is exact; elsewhere NaN; a record
+    shorter than the window gets its own RMS."""
+    t = np.arange(0.0, 5.0, 0.01)
+    rms = running_rms(t, np.full(t.size, 2.0))
+    whole = ~np.isnan(rms)
+    assert whole.sum() == t.size - 100 + 1  # one value per whole 1 s window (100 samples)
+    np.testing.assert_allclose(rms[whole], 2.0, rtol=1e-12)
+    short = running_rms(t[:50], np.full(50, -3.0))
+    np.testing.assert_allclose(short, 3.0, rtol=1e-12)
