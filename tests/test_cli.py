@@ -190,13 +190,19 @@ def test_run_bad_ground_is_a_usage_error(capsys: pytest.CaptureFixture[str]) -> 
 
 @pytest.fixture(scope="module")
 def rigid_cli_runs(tmp_path_factory, run_cli):
-    """Two identical ``run --ground rigid`` invocations (the second for determinism)."""
+    """Two ``run --ground rigid`` invocations: on the defaults, and on the file that
+    ``hsi-pin scenario`` prints (the same case: determinism and the round trip at once)."""
     runs = []
-    for name in ("first", "second"):
+    for name in ("defaults", "scenario_file"):
         base = tmp_path_factory.mktemp(f"cli_rigid_{name}")
         out = base / "out"
-        result = run_cli("run", "--ground", "rigid", "--out", out, cwd=base)
-        runs.append((result, out))
+        args = ["run", "--ground", "rigid", "--out", out]
+        if name == "scenario_file":
+            printed = run_cli("scenario", cwd=base)
+            assert printed.returncode == 0, printed.stderr
+            (base / "my.toml").write_text(printed.stdout)
+            args.insert(1, base / "my.toml")
+        runs.append((run_cli(*args, cwd=base), out))
     return runs
 
 
@@ -277,6 +283,7 @@ def test_run_rigid_is_deterministic(rigid_cli_runs) -> None:
     assert r1.returncode == r2.returncode == 0
     s1 = json.loads((out1 / "summary.json").read_text())
     s2 = json.loads((out2 / "summary.json").read_text())
+    assert s1.pop("scenario") != s2.pop("scenario")  # the defaults, then my.toml
     assert _strip_wall_times(s1) == _strip_wall_times(s2)
     assert (out1 / "gait_cycle.csv").read_bytes() == (out2 / "gait_cycle.csv").read_bytes()
     assert (out1 / "coefficients.json").read_bytes() == (out2 / "coefficients.json").read_bytes()
