@@ -36,7 +36,13 @@ is (foot flat to toe off) the contact point sits on the ground and does not
 slide; the centre of pressure lies within ``cop_margin`` of the heel point in
 the heel-only phase, between heel and toe when the foot is flat, and within
 ``cop_margin`` of the toe point in the toe-only phase (contact patches of
-finite size: heel pad, forefoot and toes).
+finite size: heel pad, forefoot and toes). The heel and toe points are read
+as the centres of those patches (the heel pad's contact point, Ren et al.'s
+heel point; the ball of the foot), so the sole reaches ``cop_margin`` behind
+the heel point. Making the heel point the back edge of the sole (no patch
+behind it) was tried: it confines the common centre-of-pressure offset of
+the two feet in double support to one side, and on the paper's bridge the
+walker–bridge loop then needs 8 re-optimisations (116 s) instead of 4.
 """
 
 from __future__ import annotations

@@ -78,8 +78,8 @@ class ProblemSettings:
         slip while in contact (a Fourier series cannot be exactly constant
         over a stance).
     cop_margin_m : float
-        Half-size of the heel and forefoot contact patches around the heel and
-        toe points (see :mod:`hsi_pin.contact`).
+        Half-size of the heel-pad and forefoot contact patches, centred on
+        the heel and toe points (see :mod:`hsi_pin.contact`).
     swing_clearance_m : float
         Minimum height of heel and toe in the middle half of the swing.
     power_smoothing_w : float
