@@ -21,8 +21,9 @@ are the *negatives* of the joint angles while knee flexion is the joint angle.
 The foot is the rigid segment from the ankle to the head of the second
 metatarsal ("toe" here: the ball of the foot, where it rolls at push-off),
 with a heel point behind the ankle (where the heel pad touches the ground);
-both lie on the sole, ``ankle_height`` below the ankle. Its radius of gyration (0.475, Winter) refers to the
-ankle–metatarsal length, not to heel–toe length.
+both lie on the sole, ``ankle_height`` below the ankle. Its radius of
+gyration (0.475, Winter) refers to the ankle–metatarsal length, not to
+heel–toe length.
 """
 
 from __future__ import annotations
