@@ -90,6 +90,11 @@ JOINT_LIMITS_RAD: dict[str, tuple[float, float]] = {
     "ankle": (math.radians(-20.0), math.radians(50.0)),
 }
 
+BODY_MASS_RANGE_KG = (20.0, 250.0)
+BODY_HEIGHT_RANGE_M = (1.0, 2.5)
+"""Bodies the table is used for: Winter's fractions are averages of adults, and
+outside these ranges they describe no human body."""
+
 GRAVITY_M_S2 = 9.81
 """Standard gravity used throughout (m/s^2)."""
 
@@ -157,6 +162,13 @@ def _check_positive(name: str, value: float) -> float:
     return float(value)
 
 
+def _check_range(name: str, value: float, bounds: tuple[float, float], unit: str) -> float:
+    if not bounds[0] <= value <= bounds[1]:
+        raise ModelError(f"{name} = {value:g} {unit} is outside {bounds[0]:g} to {bounds[1]:g} "
+                         f"{unit}, the bodies Winter's segment fractions describe")
+    return value
+
+
 def body_parameters(
     mass_kg: float,
     height_m: float,
@@ -181,8 +193,10 @@ def body_parameters(
     -------
     BodyParameters
     """
-    mass_kg = _check_positive("mass_kg", mass_kg)
-    height_m = _check_positive("height_m", height_m)
+    mass_kg = _check_range("mass_kg", _check_positive("mass_kg", mass_kg),
+                           BODY_MASS_RANGE_KG, "kg")
+    height_m = _check_range("height_m", _check_positive("height_m", height_m),
+                            BODY_HEIGHT_RANGE_M, "m")
     segs: dict[str, SegmentParameters] = {}
     ankle_h = ANKLE_HEIGHT_FRACTION * height_m
     toe_x = TOE_AHEAD_OF_ANKLE_FRACTION * height_m

@@ -82,6 +82,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from .serviceability import Verdict
 
     scenario = load_scenario(args.scenario)
+    Path(args.out).mkdir(parents=True, exist_ok=True)  # fail now, not after the solve
     progress = None if args.quiet else stderr_progress
     start = time.perf_counter()
     rigid = run_rigid(scenario, progress)
@@ -114,6 +115,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     from .scenario import load_scenario
 
     scenario = load_scenario(args.scenario)
+    Path(args.out).mkdir(parents=True, exist_ok=True)  # fail now, not after the solve
     progress = None if args.quiet else stderr_progress
     rigid = run_rigid(scenario, progress)
     bridge = run_bridge(scenario, rigid, progress)
@@ -135,6 +137,16 @@ def _cmd_compare(args: argparse.Namespace) -> int:
         print("NOT CONVERGED: the predictive gait rows come from a gait that did not converge: "
               + bridge.coupled.message, file=sys.stderr)
     return 0 if converged else 1
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {value}")
+    return value
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -172,7 +184,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("crosscheck", help="Pinocchio RNEA against the hand-derived "
                                           "Newton-Euler path on random states")
     p.add_argument("urdf", nargs="?", help="walker URDF (default: the built-in walker)")
-    p.add_argument("--samples", type=int, default=200, help="random states (default 200)")
+    p.add_argument("--samples", type=_positive_int, default=200,
+                   help="random states (default 200)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--json", action="store_true", help="one JSON object on stdout")
     p.set_defaults(func=_cmd_crosscheck)
@@ -189,6 +202,9 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     except HsiPinError as exc:
         print(f"hsi-pin: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # an output folder or file that cannot be written
+        print(f"hsi-pin: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
         return 2
 
 

@@ -42,6 +42,7 @@ from pathlib import Path
 from typing import Any
 
 from ._checks import is_integer, is_real
+from .anthropometry import BODY_HEIGHT_RANGE_M, BODY_MASS_RANGE_KG
 from .errors import HsiPinError, ScenarioError
 from .gait import GaitParameters
 from .optimise import SolverSettings
@@ -65,10 +66,11 @@ class WalkerSpec:
     def __post_init__(self) -> None:
         for key in ("mass_kg", "height_m"):
             _positive(f"walker.{key}", getattr(self, key))
-        if not 20.0 <= self.mass_kg <= 250.0:
-            raise ScenarioError(f"walker.mass_kg = {self.mass_kg!r}; expected 20 to 250 kg")
-        if not 1.0 <= self.height_m <= 2.5:
-            raise ScenarioError(f"walker.height_m = {self.height_m!r}; expected 1.0 to 2.5 m")
+        for key, (lo, hi), unit in (("mass_kg", BODY_MASS_RANGE_KG, "kg"),
+                                    ("height_m", BODY_HEIGHT_RANGE_M, "m")):
+            if not lo <= getattr(self, key) <= hi:
+                raise ScenarioError(f"walker.{key} = {getattr(self, key)!r}; expected {lo:g} "
+                                    f"to {hi:g} {unit}")
 
 
 @dataclass(frozen=True)
