@@ -19,14 +19,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-import pinocchio as pin
 from scipy.optimize import minimize
 
 from ._checks import is_integer, is_real
+from .dynamics import kinematics
 from .errors import ScenarioError
 from .gait import GaitBasis
 from .problem import GaitProblem
-from .walker import SIDES
+from .walker import POINTS, SIDES
 from .winter import winter_gait
 
 
@@ -154,14 +154,8 @@ def initial_guess(basis: GaitBasis, walker) -> np.ndarray:
             coeffs[sl] = basis.fit(name, t, absolute[name])
     # hip height: lowest sole point on the ground
     q, _, _ = basis.evaluate(coeffs, t)
-    model, pdata = walker.model, walker.create_data()
-    lowest = np.empty(t.size)
-    for k in range(t.size):
-        pin.framesForwardKinematics(model, pdata, q[k])
-        lowest[k] = min(
-            pdata.oMf[walker.frame_id[f"{p}_{s}"]].translation[2]
-            for s in SIDES for p in ("heel", "toe")
-        )
+    points = kinematics(walker, q)
+    lowest = np.min([points[point][:, 1] for point in POINTS], axis=0)
     sl = basis.layout["base_z"][0]
     coeffs[sl] = basis.fit("base_z", t, -lowest)
     return coeffs
