@@ -19,19 +19,30 @@ def is_integer(value: object) -> bool:
     return isinstance(value, numbers.Integral) and not isinstance(value, bool)
 
 
+def _scalar(value: object) -> float | None:
+    """A real scalar (NumPy 0-d arrays included) as a float; None for anything else."""
+    if isinstance(value, (bool, np.bool_, str, bytes)) or np.ndim(value) != 0:
+        return None
+    try:
+        v = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) else None
+
+
 def positive_finite(name: str, value: object, error: type[Exception]) -> float:
     """``value`` as a float if it is a finite number > 0, else ``error`` naming ``name``."""
-    v = float(value)  # type: ignore[arg-type]
-    if not math.isfinite(v) or v <= 0.0:
-        raise error(f"{name} must be a finite number > 0, got {value!r}")
+    v = _scalar(value)
+    if v is None or v <= 0.0:
+        raise error(f"{name} must be a positive finite number, got {value!r}")
     return v
 
 
 def non_negative_finite(name: str, value: object, error: type[Exception]) -> float:
     """``value`` as a float if it is a finite number >= 0, else ``error`` naming ``name``."""
-    v = float(value)  # type: ignore[arg-type]
-    if not math.isfinite(v) or v < 0.0:
-        raise error(f"{name} must be a finite number >= 0, got {value!r}")
+    v = _scalar(value)
+    if v is None or v < 0.0:
+        raise error(f"{name} must be a non-negative finite number, got {value!r}")
     return v
 
 

@@ -31,7 +31,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
-from ._checks import is_real
+from ._checks import positive_finite
 from .errors import ModelError
 
 SEGMENT_NAMES = ("hat", "thigh", "shank", "foot")
@@ -156,12 +156,6 @@ class BodyParameters:
         return getattr(self, name)
 
 
-def _check_positive(name: str, value: float) -> float:
-    if not (is_real(value) and value > 0):
-        raise ModelError(f"{name} must be a positive finite number, got {value!r}")
-    return float(value)
-
-
 def _check_range(name: str, value: float, bounds: tuple[float, float], unit: str) -> float:
     if not bounds[0] <= value <= bounds[1]:
         raise ModelError(f"{name} = {value:g} {unit} is outside {bounds[0]:g} to {bounds[1]:g} "
@@ -193,9 +187,9 @@ def body_parameters(
     -------
     BodyParameters
     """
-    mass_kg = _check_range("mass_kg", _check_positive("mass_kg", mass_kg),
+    mass_kg = _check_range("mass_kg", positive_finite("mass_kg", mass_kg, ModelError),
                            BODY_MASS_RANGE_KG, "kg")
-    height_m = _check_range("height_m", _check_positive("height_m", height_m),
+    height_m = _check_range("height_m", positive_finite("height_m", height_m, ModelError),
                             BODY_HEIGHT_RANGE_M, "m")
     segs: dict[str, SegmentParameters] = {}
     ankle_h = ANKLE_HEIGHT_FRACTION * height_m
@@ -225,7 +219,7 @@ def body_parameters(
             )
         for key in ("mass_kg", "length_m", "inertia_com_kg_m2"):
             if key in changes:
-                _check_positive(f"{name}.{key}", changes[key])
+                positive_finite(f"{name}.{key}", changes[key], ModelError)
         if "com_m" in changes:
             changes = {**changes, "com_m": tuple(float(c) for c in changes["com_m"])}
         segs[name] = replace(segs[name], **changes)
