@@ -102,10 +102,6 @@ class Walker:
         """Configuration size (9)."""
         return self.model.nq
 
-    def leg_q_indices(self, side: str) -> list[int]:
-        """q indices of hip, knee, ankle of one leg (``"l"`` or ``"r"``)."""
-        return [self.q_index[f"{j}_{side}"] for j in LEG_JOINTS]
-
     def create_data(self) -> pin.Data:
         """A fresh Pinocchio data buffer."""
         return self.model.createData()
