@@ -364,3 +364,43 @@ def test_validation_report_is_complete(tmp_path):
     import re
 
     assert not re.search(r"\bnan\b", text, re.IGNORECASE)
+
+
+def test_fitted_cop_recovers_a_known_centre_of_pressure(walker):
+    # moments made with a known CoP curve on the left sole are fitted back to that curve
+    # from a wrong starting curve: the per-sample least squares of the Winter report
+    v = _validation()
+    t = np.arange(0, 0.5, 0.01)
+    q, qd, qdd = _analytic_states(walker, t)
+    grf, cop = _foot_forces(t)
+    s_true = -0.2 + 1.4 * t / t[-1] + 0.1 * np.sin(9 * t)  # heel to beyond the toe, wobbling
+    target = v.sole_moments(walker, q, qd, qdd, grf, cop, s_true)
+    s0 = np.full(t.size, 0.5)
+    base, slope = v.sole_sensitivity(walker, q, qd, qdd, grf, cop, s0)
+    # one force, one lever change: the same moment at every joint, clinical signs (+, -, +)
+    np.testing.assert_allclose(slope[:, 1], -slope[:, 0], rtol=1e-9)
+    np.testing.assert_allclose(slope[:, 2], slope[:, 0], rtol=1e-9)
+    fit = np.ones(t.size, bool)
+    shift, moments = v.fit_sole_shift(target, base, slope, fit)
+    np.testing.assert_allclose(s0 + shift, s_true, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(moments, target, rtol=0, atol=1e-9 * np.abs(target).max())
+    # unfitted samples keep the starting CoP; bounds clip the one-unknown minimiser
+    fit[::2] = False
+    shift, _ = v.fit_sole_shift(target, base, slope, fit, (np.full(t.size, -0.3),
+                                                           np.full(t.size, 0.3)))
+    assert np.all(shift[::2] == 0.0)
+    np.testing.assert_allclose(shift[1::2], np.clip(s_true - s0, -0.3, 0.3)[1::2], atol=1e-9)
+
+
+def test_winter_closure_with_fitted_cop_and_leg_sweep(walker):
+    # the report's closure: the fitted CoP alone leaves the hip (and ankle) outside the target,
+    # one more constant (the hip-flexion excursion gain) brings all three joints within it
+    v = _validation()
+    phase = v.winter_inputs(walker)["phase"]
+    alone = v.agreement(v.fitted_cop(walker)["moments"], phase)
+    assert alone["knee"][1] < v.TARGET_RMS < alone["hip"][1]
+    closed = v.fitted_cop_and(walker, "hip_gain", (0.5, 2.5))
+    assert 1.2 < closed["changes"]["hip_gain"] < 1.6
+    agree = v.agreement(closed["moments"], phase)
+    for r, rms in agree.values():
+        assert r >= v.TARGET_R and rms <= v.TARGET_RMS
