@@ -110,13 +110,14 @@ class CouplingSettings:
     max_iterations : int
     tolerance : float
         Converged when max_t |a_g used − a_g produced| ≤ tolerance × max_t |a_g|.
-        Default 5e-3 (it was 1e-2). The loop can only resolve what the gait
-        optimiser resolves: successive re-optimisations for almost the same
-        a_g land on gaits whose a_g differ by the optimiser's resolution on a
-        flat optimum, 1.5–2.8e-3 with ``SolverSettings.kkt_tolerance`` 1e-3
-        on the default case (4e-4 with 1e-4, not the default: see there), so
-        below ~3e-3 the loop would measure the optimiser rather than the
-        coupling. The bridge
+        Default 1e-3 (it was 5e-3, and 1e-2 before). Each re-optimisation
+        keeps the previous one's constraint points, so its rows are the
+        same, its active set carries over and successive gaits for almost
+        the same a_g stay close: on the default case the residual falls
+        1.0, 0.33, 0.046, 3.6e-3, 2.3e-4 over four re-optimisations. (When
+        every re-optimisation started again from the gait events' points,
+        it redid the exchange and its gait differed by 1.5–2.8e-3 of a_g,
+        the floor of that loop.) The bridge
         response reported is consistent with the final gait's forces (with
         the pedestrian's mass carried in the bridge equations), up to the
         load positions, which use the a_g the gait was optimised for (a
@@ -132,7 +133,7 @@ class CouplingSettings:
     """
 
     max_iterations: int = 8
-    tolerance: float = 5e-3
+    tolerance: float = 1e-3
     relaxation: float = 1.0
     acceleration: str = "aitken"
 
@@ -390,10 +391,12 @@ def rigid_optima(
 def _reoptimise(walker: Walker, gait: GaitParameters, settings: ProblemSettings | None,
                 plan: CrossingPlan, a_g: np.ndarray, coeffs: np.ndarray,
                 solver_settings: SolverSettings | None,
-                warm_start: SQPWarmStart | None = None) -> GaitSolution:
+                warm_start: SQPWarmStart | None = None,
+                constraint_points: dict[str, np.ndarray] | None = None) -> GaitSolution:
     """One walker's gait for a given a_g (a pure task, for an executor's worker)."""
     problem = GaitProblem(walker, gait, settings, cycles=plan.cycles,
-                          support_acceleration_m_s2=a_g, costed_cycles=plan.cycles_on_span)
+                          support_acceleration_m_s2=a_g, costed_cycles=plan.cycles_on_span,
+                          constraint_points=constraint_points)
     return optimise_gait(problem, coeffs, solver_settings, None, stage="bridge gait", screen=True,
                          warm_start=warm_start)
 
@@ -522,10 +525,11 @@ def solve_crowd(
     grid = (problem_settings or ProblemSettings()).grid_points
     start = time.perf_counter()
 
-    def make(j: int, a_g: np.ndarray) -> GaitProblem:
+    def make(j: int, a_g: np.ndarray, points: dict[str, np.ndarray] | None = None
+             ) -> GaitProblem:
         return GaitProblem(peds[j].walker, peds[j].gait, problem_settings,
                            cycles=plans[j].cycles, support_acceleration_m_s2=a_g,
-                           costed_cycles=plans[j].cycles_on_span)
+                           costed_cycles=plans[j].cycles_on_span, constraint_points=points)
 
     a_used = [np.zeros(plan.cycles * grid) for plan in plans]
     problems = [make(j, a) for j, a in enumerate(a_used)]
@@ -590,9 +594,14 @@ def solve_crowd(
         previous = r
         history[-1]["relaxation"] = omega
         a_used = [u + omega * (a - u) for a, u in zip(a_prod, a_used, strict=True)]
-        problems = [make(j, a) for j, a in enumerate(a_used)]
-        # each re-optimisation starts from the previous one's quasi-Newton matrix and
-        # active set (the problems differ only by the small a_g update)
+        # each re-optimisation starts from the previous one's quasi-Newton matrix, active
+        # set and constraint points (the problems differ only by the small a_g update):
+        # with the same points the rows are the same, so the active set carries over,
+        # and the check grid usually holds at once (no exchange round; 10.7 -> 8.5 s on
+        # the default crossing, residual 2.4e-3 after 3 re-optimisations instead of 4.9e-3
+        # after 4)
+        points = [None if s is None else s.constraint_points for s in solutions]
+        problems = [make(j, a, p) for j, (a, p) in enumerate(zip(a_used, points, strict=True))]
         warm = [None if s is None else s.warm_start for s in solutions]
         if executor is None:
             solutions = [optimise_gait(p, c, solver_settings, progress, stage="bridge gait",
@@ -601,7 +610,8 @@ def solve_crowd(
         else:
             futures = [executor.submit(_reoptimise, peds[j].walker, peds[j].gait,
                                        problem_settings, plans[j], a_used[j], coeffs[j],
-                                       solver_settings, warm[j]) for j in range(len(peds))]
+                                       solver_settings, warm[j], points[j])
+                       for j in range(len(peds))]
             solutions = []
             for j, f in enumerate(futures):
                 solutions.append(f.result())

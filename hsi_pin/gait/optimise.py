@@ -81,12 +81,10 @@ class SolverSettings:
         millimetre, or 0.08 N for an 80 kg walker.
     kkt_tolerance : float
         Largest accepted relative first-order optimality residual
-        ||∇f − Jᵀλ||∞ / max(1, ||∇f||∞). It sets how finely the gait is
-        resolved: the walker–bridge loop cannot get below about 1.5e-3 of a_g
-        with 1e-3 (successive re-optimisations for almost the same a_g land
-        on gaits that far apart); 1e-4 reaches 4e-4 on the default case but
-        made the SQP's warm-started QP fail on a 50-point rigid case, so it
-        is not the default.
+        ||∇f − Jᵀλ||∞ / max(1, ||∇f||∞). 1e-4 made the SQP's warm-started QP
+        fail on a 50-point rigid case, so it is not the default; with 1e-3
+        the walker–bridge loop reaches its 1e-3 tolerance on the default case
+        (:class:`hsi_pin.coupling.CouplingSettings`).
     restarts : int
         How often SLSQP is restarted from where its line search stalled
         short of feasibility.
@@ -508,7 +506,8 @@ def optimise_gait(
     warm_start : SQPWarmStart, optional
         ``warm_start`` of an earlier :class:`GaitSolution` of a nearby problem
         (the coupling's previous re-optimisation): the SQP starts from its
-        quasi-Newton matrix and active set.
+        quasi-Newton matrix and active set. None on a cold start with a coarse
+        stage: the fine stage starts from the coarse stage's matrix.
 
     Returns
     -------
@@ -526,6 +525,11 @@ def optimise_gait(
     coarse, coarse_points = None, 0
     if x0 is None:
         x0, coarse, coarse_points = _cold_start(problem, settings, progress, stage)
+        if coarse is not None and warm_start is None:
+            # the coarse stage's quasi-Newton matrix is of the same coefficients and the
+            # same per-cycle objective: on the default case 14 iterations on the 400-point
+            # grid instead of 27 from the identity (its active set is of other rows)
+            warm_start = coarse.warm_start
     x0 = numeric_array("x0", x0)
     require(x0.shape == (problem.basis.size,), owner, "x0", f"shape {x0.shape}",
             f"shape ({problem.basis.size},): one value per coefficient of problem.basis")
