@@ -355,10 +355,25 @@ class _Samples:
     a_g: np.ndarray
     first_cycle: np.ndarray
     schedules: dict[str, FootSchedule]
-    maps: np.ndarray  # (3, n, nq, nc)
-    offsets: np.ndarray
     dx_dc_first: np.ndarray  # (m, 3 nq, nc)
     segment_maps: dict[str, np.ndarray]  # absolute angle maps on the first cycle (m, nc)
+    basis: GaitBasis
+
+    @cached_property
+    def _maps_offsets(self) -> tuple[np.ndarray, np.ndarray]:
+        # on every sample only when asked: the bridge split evaluates a multi-cycle set
+        # on its one-cycle twin, and a 4x check grid of 9 cycles would need 150 MB
+        return self.basis.kinematics_maps(self.t_s)
+
+    @property
+    def maps(self) -> np.ndarray:
+        """(3, n, nq, nc): q, v, a on every sample are ``maps[k] @ c + offsets[k]``."""
+        return self._maps_offsets[0]
+
+    @property
+    def offsets(self) -> np.ndarray:
+        """(3, n, nq): the part of q, v, a independent of the coefficients."""
+        return self._maps_offsets[1]
 
 
 class GaitProblem:
@@ -444,10 +459,9 @@ class GaitProblem:
         self.joint_limits_rad = dict(limits)
         self.segment_limits_rad = dict(self.settings.segment_limits_rad)
         self._grid = self._samples(self.t_s[:per])
-        # compatibility: the grid's schedules, maps and first-cycle mask
+        # compatibility: the grid's schedules and first-cycle mask
         self.schedules = self._grid.schedules
         self.first_cycle = self._grid.first_cycle
-        self._maps, self.offsets = self._grid.maps, self._grid.offsets
         self._data = walker.model.createData()
         self.constraint_points = self._clean_points(constraint_points or {})
         all_times = (np.concatenate(list(self.constraint_points.values()))
@@ -502,16 +516,19 @@ class GaitProblem:
         """The sample set of these phases over ``cycles`` (default all) cycles; on one
         cycle (the bridge split's) with a_g = 0."""
         gait = self.gait
-        m = phases_s.size
         cycles = self.cycles if cycles is None else cycles
         t_s = (np.arange(cycles)[:, None] * gait.cycle_s + phases_s[None, :]).ravel()
         a_g = self._interpolate_a_g(t_s) if cycles == self.cycles else np.zeros(t_s.size)
-        maps, offsets = self.basis.kinematics_maps(t_s)
-        dx_dc_first = np.concatenate([maps[0][:m], maps[1][:m], maps[2][:m]], axis=1)
+        first = self.basis.kinematics_maps(phases_s)
+        maps = first[0]
+        dx_dc_first = np.concatenate([maps[0], maps[1], maps[2]], axis=1)
         schedules = {side: foot_schedule(gait, t_s, side) for side in SIDES}
         segment_maps = {link: self.basis.series_matrix(link, phases_s, 0) for link in LINKS}
-        return _Samples(phases_s, t_s, a_g, t_s < gait.cycle_s - 1e-12, schedules, maps,
-                        offsets, dx_dc_first, segment_maps)
+        out = _Samples(phases_s, t_s, a_g, t_s < gait.cycle_s - 1e-12, schedules,
+                       dx_dc_first, segment_maps, self.basis)
+        if cycles == 1:
+            out.__dict__["_maps_offsets"] = first  # the same times: no second computation
+        return out
 
     def with_constraint_points(self, points: Mapping[str, np.ndarray]) -> GaitProblem:
         """The same problem with other constraint points (family name → times, s)."""
