@@ -77,7 +77,7 @@ def main() -> None:
     coupling = CouplingSettings(max_iterations=args.max_iterations, relaxation=args.relaxation,
                                 acceleration=args.acceleration)
     print(f"coupling: relaxation {coupling.relaxation}, {coupling.acceleration}, at most "
-          f"{coupling.max_iterations} iterations, crowd tolerance {coupling.crowd_tolerance:g}")
+          f"{coupling.max_iterations} iterations, tolerance {coupling.tolerance:g}")
     coeffs = [r.coeffs for r in rigid]
 
     def solve(executor=None):

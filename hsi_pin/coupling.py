@@ -122,15 +122,6 @@ class CouplingSettings:
         the pedestrian's mass carried in the bridge equations), up to the
         load positions, which use the a_g the gait was optimised for (a
         1e-4 relative effect on a_g).
-    crowd_tolerance : float
-        ``tolerance`` when several walkers share the deck (:func:`solve_crowd`
-        with more than one pedestrian). Default 5e-3: there each walker's
-        re-optimisation for the small a_g update of a late iteration takes
-        0 or 1 SQP steps, and such a step moves its gait by the optimiser's
-        resolution on a flat optimum; the walkers' a_g, each made of all the
-        walkers' forces, then settle at a floor of a few 1e-3 (measured with
-        1e-3: two walkers 2.0e-3 after 8 iterations, ten walkers 2.5–4.6e-3
-        over iterations 4–8).
     relaxation : float
         a_g(next) = a_g(used) + ω · (a_g(produced) − a_g(used)), ω = relaxation
         at the first update.
@@ -143,7 +134,6 @@ class CouplingSettings:
 
     max_iterations: int = 8
     tolerance: float = 1e-3
-    crowd_tolerance: float = 5e-3
     relaxation: float = 1.0
     acceleration: str = "aitken"
 
@@ -151,9 +141,8 @@ class CouplingSettings:
         owner = "CouplingSettings"
         require(is_integer(self.max_iterations) and self.max_iterations >= 1, owner,
                 "max_iterations", self.max_iterations, "a positive integer")
-        for key in ("tolerance", "crowd_tolerance"):
-            value = getattr(self, key)
-            require(is_real(value) and value > 0, owner, key, value, "a positive number")
+        require(is_real(self.tolerance) and self.tolerance > 0, owner, "tolerance",
+                self.tolerance, "a positive number")
         require(is_real(self.relaxation) and 0.0 < self.relaxation <= 1.0, owner, "relaxation",
                 self.relaxation, "a number in (0, 1]")
         require(self.acceleration in ACCELERATIONS, owner, "acceleration",
@@ -534,7 +523,6 @@ def solve_crowd(
             "'newmark' with convective terms")
     plans = [p.plan(beam) for p in peds]
     grid = (problem_settings or ProblemSettings()).grid_points
-    tolerance = coupling.tolerance if len(peds) == 1 else coupling.crowd_tolerance
     start = time.perf_counter()
 
     def make(j: int, a_g: np.ndarray, points: dict[str, np.ndarray] | None = None
@@ -596,7 +584,7 @@ def solve_crowd(
                      + (f"E_m {energies[0]:.2f} J  " if len(peds) == 1 else
                         f"worst walker {int(np.argmax(by_walker))}  ")
                      + f"elapsed {history[-1]['elapsed_s']:.1f} s")
-        if residual <= tolerance or it == coupling.max_iterations:
+        if residual <= coupling.tolerance or it == coupling.max_iterations:
             break
         r = np.concatenate([a - u for a, u in zip(a_prod, a_used, strict=True)])
         if coupling.acceleration == "aitken" and previous is not None:
@@ -639,14 +627,14 @@ def solve_crowd(
             solutions[j] = optimise_gait(problems[j], coeffs[j], solver_settings, progress,
                                          stage="bridge gait")
     gait_ok = all(s.converged for s in solutions)
-    converged = gait_ok and residual <= tolerance
+    converged = gait_ok and residual <= coupling.tolerance
     n_walkers = "" if len(peds) == 1 else f" over {len(peds)} walkers"
     message = (f"coupling residual {residual:.2e}{n_walkers} (tolerance "
-               f"{tolerance:.0e}) after {len(history) - 1} gait re-optimisations; gait: "
+               f"{coupling.tolerance:.0e}) after {len(history) - 1} gait re-optimisations; gait: "
                + "; ".join(dict.fromkeys(s.message for s in solutions)))
     if not converged:
         message = "not converged: " + message + (
-            _stall_hint(history) if residual > tolerance else "")
+            _stall_hint(history) if residual > coupling.tolerance else "")
     walkers = [
         WalkerCrossing(
             pedestrian=peds[j], plan=plans[j], solution=solutions[j], problem=problems[j],
@@ -656,7 +644,7 @@ def solve_crowd(
             energy_by_cycle_j=problems[j].energy_by_cycle_j(coeffs[j]), x_entry_m=x_entries[j])
         for j in range(len(peds))]
     return CrowdResult(walkers=walkers, response=response, several=several, residual=residual,
-                       tolerance=tolerance, converged=converged, history=history,
+                       tolerance=coupling.tolerance, converged=converged, history=history,
                        message=message)
 
 

@@ -33,8 +33,7 @@ SETTINGS = ProblemSettings(grid_points=20)
 GAIT = GaitParameters(fourier_order=2, load_sharing="linear")
 FEW = SolverSettings(max_iterations=2)
 ONCE = CouplingSettings(max_iterations=1, acceleration="none")
-# stops at iteration 0: the rigid gaits' crossing
-AT_START = CouplingSettings(tolerance=1e9, crowd_tolerance=1e9)
+AT_START = CouplingSettings(tolerance=1e9)  # stops at iteration 0: the rigid gaits' crossing
 
 
 @pytest.fixture(scope="module")
@@ -203,16 +202,3 @@ def test_a_stalled_loop_whose_a_g_climbs_is_reported_as_expanding() -> None:
     assert "rose from 2.66 to 3.73 m/s^2" in climbing and "gain above one" in climbing
     assert "relaxation = 0.5" in _stall_hint(history([2.93, 2.66, 2.70, 2.68]))
     assert "relaxation = 0.5" in _stall_hint(history([1.0, 2.0]))
-
-
-def test_several_walkers_use_the_crowd_tolerance(walker, start) -> None:
-    """One walker is held to ``tolerance``, several to ``crowd_tolerance`` (each set here so
-    that only the one that applies stops the loop at iteration 0)."""
-    deck = beam()
-    pair = [Pedestrian(walker, GAIT), Pedestrian(walker, GAIT, start_s=0.5)]
-    crowd = solve_crowd(pair, deck, [start] * 2, SETTINGS, FEW,
-                        CouplingSettings(tolerance=1e-12, crowd_tolerance=1e9), progress=None)
-    assert len(crowd.history) == 1 and crowd.tolerance == 1e9
-    one = solve_crowd(pair[:1], deck, [start], SETTINGS, FEW,
-                      CouplingSettings(tolerance=1e9, crowd_tolerance=1e-12), progress=None)
-    assert len(one.history) == 1 and one.tolerance == 1e9

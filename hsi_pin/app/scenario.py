@@ -30,7 +30,7 @@ literal case)::
     n_modes, damping_ratio, pedestrian_mass (bool), free_vibration_s, integrator
 
     [coupling]          # hsi_pin.coupling.CouplingSettings
-    max_iterations, tolerance, crowd_tolerance, relaxation, acceleration
+    max_iterations, tolerance, relaxation, acceleration
 
 Unknown keys, wrong types and out-of-range values raise
 :class:`~hsi_pin.errors.ScenarioError` naming the key, the value and what is
@@ -260,7 +260,6 @@ RUN_BOUNDS: dict[tuple[str, str], tuple[float, float, str]] = {
        for key, bound in cls.BOUNDS.items()},
     ("coupling", "max_iterations"): (1, 100, "walker-bridge iterations (each a gait solve)"),
     ("coupling", "tolerance"): (0.0, 0.5, "a relative a_g residual"),
-    ("coupling", "crowd_tolerance"): (0.0, 0.5, "a relative a_g residual"),
 }
 
 
@@ -558,9 +557,8 @@ _COMMENTS = {
     "bridge": "The paper's Table 1 as its results need it (frequencies used as Hz). For a "
               "beam from geometry, remove frequencies_hz and mass_per_length_kg_m and give "
               "width_m, depth_m, density_kg_m3 and youngs_modulus_pa or concrete_strength_mpa.",
-    "coupling": "Walker-bridge fixed point: relative a_g tolerance (one walker; "
-                "crowd_tolerance for several), first relaxation factor in (0, 1], "
-                "acceleration \"aitken\" or \"none\".",
+    "coupling": "Walker-bridge fixed point: relative a_g tolerance, first relaxation factor "
+                "in (0, 1], acceleration \"aitken\" or \"none\".",
 }
 
 
