@@ -30,7 +30,7 @@ from hsi_pin.gait.optimise import initial_guess
 from hsi_pin.gait.parameters import GaitParameters
 from hsi_pin.gait.problem import GaitProblem, ProblemSettings
 from hsi_pin.gait.qp import solve_qp
-from hsi_pin.gait.sqp import SQPSettings, minimize_sqp
+from hsi_pin.gait.sqp import SQPSettings, SQPWarmStart, minimize_sqp
 
 TIGHT = SQPSettings(kkt_tolerance=1e-8, tolerance=1e-14, feasibility_tolerance=1e-10)
 
@@ -230,6 +230,25 @@ def test_deterministic():
     a = minimize_sqp(f, grad, g, jac, x0)
     b = minimize_sqp(f, grad, g, jac, x0)
     assert a.x.tobytes() == b.x.tobytes() and a.history == b.history
+
+
+def test_stationary_slightly_infeasible_start_is_restored_by_the_least_change():
+    """min x0 s.t. x0 ≥ 1, flat in x1: from x0 = 1 − 1e-5 with the multiplier of its active
+    row (a nearby problem's optimum) the first step is the projection (1e-5, 0), leaving the
+    flat coordinate exactly where it was; then the point is a KKT point."""
+    x0 = np.array([1.0 - 1e-5, 0.3])
+    warm = SQPWarmStart(hessian=np.eye(2), active=np.array([True]),
+                        multipliers=np.array([1.0]), penalty=1.0)
+    res = minimize_sqp(lambda x: float(x[0]), lambda x: np.array([1.0, 0.0]),
+                       lambda x: np.array([x[0] - 1.0]), lambda x: np.array([[1.0, 0.0]]),
+                       x0, warm_start=warm)
+    assert res.converged and res.history[0]["restoration"] == 1
+    assert res.x[1] == x0[1]
+    assert res.x[0] == pytest.approx(1.0, abs=1e-12)
+    # without the multiplier the start is not stationary: an ordinary SQP step instead
+    plain = minimize_sqp(lambda x: float(x[0]), lambda x: np.array([1.0, 0.0]),
+                         lambda x: np.array([x[0] - 1.0]), lambda x: np.array([[1.0, 0.0]]), x0)
+    assert plain.converged and plain.history[0]["restoration"] == 0
 
 
 def test_inconsistent_linearisation_uses_the_elastic_qp():

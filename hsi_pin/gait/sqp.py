@@ -42,7 +42,15 @@ At the iterate x_k with multipliers λ_k and a positive definite matrix B_k:
    QP with the constraint values at the trial point, against the Maratos
    effect; ``second_order_correction``), then backtracks by safeguarded
    quadratic interpolation of φ.
-5. **Damped BFGS** (Powell 1978) on the Lagrangian gradient difference,
+5. **Feasibility restoration**, once per run: at a point that is slightly
+   infeasible (violation within 100× ``feasibility_tolerance``) but already
+   stationary with the multipliers it starts with (a nearby problem's
+   optimum: the coupling's next re-optimisation, an exchange re-solve), the
+   first step is the least change min ‖d‖² s.t. g + J d ≥ 0. A full step
+   there would also move x along the flat directions of the cost by about
+   the optimiser's resolution, and the walker–bridge fixed point would
+   stall at that size (2–5e-3 of a_g, measured) instead of converging.
+6. **Damped BFGS** (Powell 1978) on the Lagrangian gradient difference,
    with the first matrix scaled by sᵀy / sᵀs (Oren–Luenberger). Why not the exact
    Hessian: second derivatives of the RNEA are not available from
    Pinocchio's Python interface, and the Lagrangian Hessian is indefinite
@@ -358,7 +366,46 @@ def minimize_sqp(
             start_active = start_active.copy()
             start_active[idx] = res.active
 
+    restored = False
+
+    def _restore(g: FloatArray, gradient: FloatArray, jacobian: FloatArray, lam: FloatArray,
+                 active: np.ndarray) -> bool:
+        """Whether to restore feasibility first: once per run, at a point within 100× the
+        feasibility tolerance that its multipliers already make stationary."""
+        nonlocal restored
+        viol = _violation(g)
+        if restored or not s.feasibility_tolerance < viol <= 100.0 * s.feasibility_tolerance:
+            return False
+        scale = max(1.0, float(np.max(np.abs(gradient))))
+        _, kkt, compl = _best_multipliers(gradient, jacobian, g, lam, active, scale)
+        restored = kkt <= s.kkt_tolerance and compl <= s.kkt_tolerance
+        return restored
+
     while True:
+        if iterations < s.max_iterations and _restore(gx, gradf, jac, lam, active):
+            # stationary, slightly infeasible (a nearby problem's optimum): the least change
+            # min ‖d‖² s.t. g + J d ≥ 0 instead of a full step, which would also move the
+            # point along the flat directions of the cost by the optimiser's resolution
+            rows = (gx < s.screening_margin) | active
+            idx = np.flatnonzero(rows)
+            fix = solve_qp(np.eye(n), np.zeros(n), jac[idx], -gx[idx], active[idx])
+            if fix.ok and not fix.elastic:
+                z = x + fix.step
+                fz, gz = value_at(z)
+                if _violation(gz) <= s.feasibility_tolerance and math.isfinite(fz):
+                    iterations += 1
+                    history.append({
+                        "iteration": iterations - 1, "f": fx, "max_violation": _violation(gx),
+                        "kkt_residual": math.nan, "complementarity": math.nan,
+                        "step_norm": float(np.max(np.abs(fix.step))), "alpha": 1.0,
+                        "qp_rows": int(idx.size), "qp_iterations": fix.iterations,
+                        "active": int(np.sum(fix.active)), "penalty": rho,
+                        "evaluations": n_val - 1, "soc": 0, "trials": 1, "restoration": 1})
+                    x, fx, gx = z, fz, gz
+                    gradf, jac = derivatives_at(x)
+                    recent.append((fx, _l1(gx)))
+                    if callback is not None:
+                        callback(x, history[-1])
         rows = (gx < s.screening_margin) | active
         res, rows = qp_step(gx, active, rows)
         if not res.ok:
@@ -382,7 +429,7 @@ def minimize_sqp(
                  "step_norm": float(np.max(np.abs(d))), "alpha": math.nan,
                  "qp_rows": int(rows.sum()), "qp_iterations": res.iterations,
                  "active": int(active.sum()), "penalty": rho, "evaluations": n_val,
-                 "soc": 0, "trials": 0}
+                 "soc": 0, "trials": 0, "restoration": 0}
         feasible = viol <= s.feasibility_tolerance
         if feasible and kkt <= s.kkt_tolerance and compl <= s.kkt_tolerance:
             status = "converged"
