@@ -83,7 +83,7 @@ def main() -> None:
     def solve(executor=None):
         t0 = time.perf_counter()
         crowd = solve_crowd(peds, beam, coeffs, settings, solver, coupling, progress=None,
-                            executor=executor)
+                            executor=executor, warm_starts=[r.warm_start for r in rigid])
         return time.perf_counter() - t0, crowd
 
     walls: dict[str, list[float]] = {}

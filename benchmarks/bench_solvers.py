@@ -240,7 +240,7 @@ def main() -> None:
                 problem.walker, sc.gait, sc.bridge.beam(), rigid.coeffs, sc.problem,
                 solver, sc.coupling, carried_mass=sc.bridge.pedestrian_mass,
                 free_vibration_s=sc.bridge.free_vibration_s, method=sc.bridge.integrator,
-                progress=None)
+                progress=None, warm_start=rigid.warm_start)
             walls[name] = (time.perf_counter() - t0, t_rigid)
             results[name] = coupled
         for name, (total, t_rigid) in walls.items():

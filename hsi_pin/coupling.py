@@ -112,12 +112,14 @@ class CouplingSettings:
         Converged when max_t |a_g used − a_g produced| ≤ tolerance × max_t |a_g|.
         Default 1e-3 (it was 5e-3, and 1e-2 before). Each re-optimisation
         keeps the previous one's constraint points, so its rows are the
-        same, its active set carries over and successive gaits for almost
-        the same a_g stay close: on the default case the residual falls
-        1.0, 0.33, 0.046, 3.6e-3, 2.3e-4 over four re-optimisations. (When
-        every re-optimisation started again from the gait events' points,
-        it redid the exchange and its gait differed by 1.5–2.8e-3 of a_g,
-        the floor of that loop.) The bridge
+        same and its active set carries over, and the SQP restores a
+        slightly infeasible but stationary start by the least change
+        (:mod:`hsi_pin.gait.sqp`, item 5) instead of moving along the cost's
+        flat directions: successive gaits for almost the same a_g stay close.
+        On the default case the residual falls 1.0, 0.34, 0.047, 6.5e-3,
+        7.0e-4 over four re-optimisations; ten walkers reach 1.5e-4 after
+        five. (Without the two, successive gaits differed by 1.5–5e-3 of
+        a_g, the floor of that loop.) The bridge
         response reported is consistent with the final gait's forces (with
         the pedestrian's mass carried in the bridge equations), up to the
         load positions, which use the a_g the gait was optimised for (a
@@ -483,6 +485,7 @@ def solve_crowd(
     progress: Progress | None = stderr_progress,
     executor: Any = None,
     convective: bool = False,
+    warm_starts: Sequence[SQPWarmStart | None] | None = None,
 ) -> CrowdResult:
     """Several walkers on the deck: one outer fixed point over all of them.
 
@@ -507,6 +510,11 @@ def solve_crowd(
         the other, in this process.
     convective : bool
         The carried masses' convective terms (Newmark only).
+    warm_starts : sequence of SQPWarmStart or None, optional
+        Each walker's rigid-ground solve's ``GaitSolution.warm_start``: its
+        first re-optimisation starts from that quasi-Newton matrix instead of
+        the identity (default crossing: 18 instead of 45 gait iterations,
+        bridge 7.4 → 4.8 s). Later re-optimisations start from the previous one's.
 
     Returns
     -------
@@ -517,6 +525,9 @@ def solve_crowd(
     require(len(peds) >= 1, "solve_crowd", "pedestrians", len(peds), "at least one Pedestrian")
     require(len(rigid_coeffs) == len(peds), "solve_crowd", "rigid_coeffs", len(rigid_coeffs),
             f"one coefficient vector per pedestrian ({len(peds)})")
+    warm = [None] * len(peds) if warm_starts is None else list(warm_starts)
+    require(len(warm) == len(peds), "solve_crowd", "warm_starts", len(warm),
+            f"one SQPWarmStart or None per pedestrian ({len(peds)})")
     require(len(peds) == 1 or method == "newmark", "solve_crowd", "method", method,
             "'newmark' for several walkers")
     require(not convective or method == "newmark", "solve_crowd", "method", method,
@@ -597,12 +608,10 @@ def solve_crowd(
         # each re-optimisation starts from the previous one's quasi-Newton matrix, active
         # set and constraint points (the problems differ only by the small a_g update):
         # with the same points the rows are the same, so the active set carries over,
-        # and the check grid usually holds at once (no exchange round; 10.7 -> 8.5 s on
-        # the default crossing, residual 2.4e-3 after 3 re-optimisations instead of 4.9e-3
-        # after 4)
+        # and the check grid usually holds at once (no exchange round)
         points = [None if s is None else s.constraint_points for s in solutions]
         problems = [make(j, a, p) for j, (a, p) in enumerate(zip(a_used, points, strict=True))]
-        warm = [None if s is None else s.warm_start for s in solutions]
+        warm = [w if s is None else s.warm_start for s, w in zip(solutions, warm, strict=True)]
         if executor is None:
             solutions = [optimise_gait(p, c, solver_settings, progress, stage="bridge gait",
                                        screen=True, warm_start=w)
@@ -660,6 +669,7 @@ def solve_coupled(
     free_vibration_s: float = 2.0,
     method: str = "newmark",
     progress: Progress | None = stderr_progress,
+    warm_start: SQPWarmStart | None = None,
 ) -> CoupledResult:
     """Walk the bridge: outer fixed point between gait optimisation and bridge response.
 
@@ -668,7 +678,7 @@ def solve_coupled(
     """
     crowd = solve_crowd([Pedestrian(walker, gait)], beam, [rigid_coeffs], problem_settings,
                         solver_settings, coupling, carried_mass, free_vibration_s, method,
-                        progress)
+                        progress, warm_starts=[warm_start])
     w = crowd.walkers[0]
     history = []
     for h in crowd.history:

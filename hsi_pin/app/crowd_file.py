@@ -343,7 +343,7 @@ def run_crowd(scenario: Scenario, progress: Any = None) -> CrowdRun:
     kwargs = dict(problem_settings=scenario.problem, solver_settings=scenario.solver,
                   coupling=scenario.coupling, carried_mass=scenario.bridge.pedestrian_mass,
                   free_vibration_s=scenario.bridge.free_vibration_s, progress=progress,
-                  convective=spec.convective)
+                  convective=spec.convective, warm_starts=[r.warm_start for r in rigid])
     coeffs = [r.coeffs for r in rigid]
     if spec.parallel == "dask" and len(peds) > 1:
         from hsi_pin.study.runner import dask_client

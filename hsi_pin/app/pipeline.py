@@ -153,7 +153,7 @@ def run_bridge(scenario: Scenario, rigid: RigidRun,
         rigid.walker, scenario.gait, beam, rigid.solution.coeffs, scenario.problem,
         scenario.solver, scenario.coupling, carried_mass=scenario.bridge.pedestrian_mass,
         free_vibration_s=scenario.bridge.free_vibration_s, method=scenario.bridge.integrator,
-        progress=progress)
+        progress=progress, warm_start=rigid.solution.warm_start)
     still = GaitProblem(rigid.walker, scenario.gait, scenario.problem,
                         cycles=coupled.plan.cycles, costed_cycles=coupled.plan.cycles_on_span)
     loads, response, _, _ = bridge_response(still, rigid.solution.coeffs, beam, False,
