@@ -82,6 +82,33 @@ def test_crowd_of_one_is_the_single_walker_loop_exactly(walker, start) -> None:
         h["energy_by_walker_J"][0] for h in crowd.history]
 
 
+def test_first_reoptimisation_starts_from_the_given_warm_start(walker, start) -> None:
+    """``warm_starts`` reaches the first re-optimisation: the coupled loop's gait equals the
+    same solve written out with that warm start, and differs from the one without."""
+    deck = beam()
+    rigid = optimise_gait(GaitProblem(walker, GAIT, SETTINGS), start, FEW, None)
+    crowd = solve_crowd([Pedestrian(walker, GAIT)], deck, [rigid.coeffs], SETTINGS, FEW, ONCE,
+                        progress=None, warm_starts=[rigid.warm_start])
+    plan = crowd.walkers[0].plan
+    n = plan.cycles * SETTINGS.grid_points
+
+    def make(a_g: np.ndarray) -> GaitProblem:
+        return GaitProblem(walker, GAIT, SETTINGS, cycles=plan.cycles,
+                           support_acceleration_m_s2=a_g, costed_cycles=plan.cycles_on_span)
+
+    _, _, a_first, _ = bridge_response(make(np.zeros(n)), rigid.coeffs, deck, True, 2.0)
+    by_hand = optimise_gait(make(a_first), rigid.coeffs, FEW, None, stage="bridge gait",
+                            screen=True, warm_start=rigid.warm_start)
+    cold = optimise_gait(make(a_first), rigid.coeffs, FEW, None, stage="bridge gait",
+                         screen=True)
+    got = crowd.walkers[0].solution.coeffs
+    assert np.array_equal(got, by_hand.coeffs)
+    assert not np.array_equal(got, cold.coeffs)
+    with pytest.raises(ParameterError, match="warm_starts"):
+        solve_crowd([Pedestrian(walker, GAIT)], deck, [rigid.coeffs], SETTINGS, FEW, ONCE,
+                    progress=None, warm_starts=[None, None])
+
+
 def test_n_walkers_in_phase_without_mass_are_n_times_one(walker, start) -> None:
     """Linearity: N identical walkers at the same place and time, no carried mass."""
     deck = beam()
