@@ -251,6 +251,17 @@ def test_stationary_slightly_infeasible_start_is_restored_by_the_least_change():
     assert plain.converged and plain.history[0]["restoration"] == 0
 
 
+def test_a_stale_large_matrix_is_restarted_not_taken_for_convergence():
+    """min ½(x − 1)² from x = 0 with an inherited matrix 1e9: its step predicts a decrease
+    below ``tolerance`` although ∇f = −1; the SQP restarts the matrix once and converges."""
+    warm = SQPWarmStart(hessian=np.array([[1e9]]), active=np.zeros(1, dtype=bool),
+                        multipliers=np.zeros(1), penalty=0.0)
+    res = minimize_sqp(lambda x: 0.5 * float((x[0] - 1.0) ** 2), lambda x: x - 1.0,
+                       lambda x: x + 10.0, lambda x: np.eye(1), np.zeros(1), warm_start=warm)
+    assert res.converged, res.message
+    assert res.x[0] == pytest.approx(1.0, abs=1e-6)
+
+
 def test_inconsistent_linearisation_uses_the_elastic_qp():
     """Rows d ≥ 1 and −d ≥ 1 are inconsistent; the elastic QP relaxes both equally."""
     res = solve_qp(np.eye(1), np.zeros(1), np.array([[1.0], [-1.0]]), np.array([1.0, 1.0]))

@@ -436,6 +436,14 @@ def minimize_sqp(
             history.append(entry)
             break
         if feasible and predicted <= s.tolerance and not res.elastic:
+            if (kkt > s.kkt_tolerance or compl > s.kkt_tolerance) and not reset_done:
+                # not stationary, yet the QP predicts no decrease: a matrix inherited from
+                # another problem (a coarser grid's) can be too large along the directions
+                # still to go; restart it once instead of stopping short
+                reset_done = True
+                b_mat = np.eye(n)
+                fresh = True
+                continue
             status = "small predicted decrease"
             history.append(entry)
             break
