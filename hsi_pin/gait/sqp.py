@@ -28,7 +28,10 @@ At the iterate x_k with multipliers λ_k and a positive definite matrix B_k:
    ``kkt_tolerance``, or when the violation is within tolerance and the QP
    predicts an objective decrease below ``tolerance`` (SLSQP's criterion),
    in which case the KKT residual is still reported and must be within
-   ``kkt_tolerance`` for ``converged``.
+   ``kkt_tolerance`` for ``converged``. The first time the QP predicts no
+   decrease at a point that is not stationary, the quasi-Newton matrix is
+   restarted instead (an inherited matrix, e.g. a coarser grid's, can be too
+   large along the directions still to go).
 4. **Line search** on the ℓ1 exact penalty φ(x) = f(x) + ρ Σ max(0, −g_i(x))
    over all rows, with ρ ≥ ‖λ‖∞ (so that d is a descent direction of φ;
    Powell's rule lets ρ follow the multipliers down slowly). Trial points
@@ -368,7 +371,7 @@ def minimize_sqp(
 
     restored = False
 
-    def _restore(g: FloatArray, gradient: FloatArray, jacobian: FloatArray, lam: FloatArray,
+    def restore_first(g: FloatArray, gradient: FloatArray, jacobian: FloatArray, lam: FloatArray,
                  active: np.ndarray) -> bool:
         """Whether to restore feasibility first: once per run, at a point within 100× the
         feasibility tolerance that its multipliers already make stationary."""
@@ -382,7 +385,7 @@ def minimize_sqp(
         return restored
 
     while True:
-        if iterations < s.max_iterations and _restore(gx, gradf, jac, lam, active):
+        if iterations < s.max_iterations and restore_first(gx, gradf, jac, lam, active):
             # stationary, slightly infeasible (a nearby problem's optimum): the least change
             # min ‖d‖² s.t. g + J d ≥ 0 instead of a full step, which would also move the
             # point along the flat directions of the cost by the optimiser's resolution
