@@ -279,7 +279,7 @@ def bridge_response(
     method: str = "newmark",
 ) -> tuple[MovingLoads, BeamResponse, np.ndarray, float]:
     """Loads of a gait and the bridge's response; a_g produced (on the gait grid)."""
-    ev = problem.evaluate(coeffs)
+    ev = problem.evaluate(coeffs, derivatives=False)  # the loads need no derivatives
     loads, x_entry = foot_loads(problem, ev, carried_mass)
     t_end = float(problem.t_s[-1] + problem.dt_s + free_vibration_s)
     # Newmark substeps: the 100-per-cycle gait grid is coarse for the third
@@ -563,7 +563,8 @@ def solve_crowd(
             return loads, response, several, [a_g], [x_entry]
         loads, x_entries = [], []
         for j, problem in enumerate(problems):
-            own, x_entry = foot_loads(problem, problem.evaluate(coeffs[j]), carried_mass)
+            ev = problem.evaluate(coeffs[j], derivatives=False)
+            own, x_entry = foot_loads(problem, ev, carried_mass)
             loads.append(on_deck(peds[j], own, beam.length_m))
             x_entries.append(x_entry)
         t_end = max(float(lo.t_s[-1]) + p.dt_s for lo, p in zip(loads, problems, strict=True))

@@ -367,8 +367,9 @@ def crowd_table(run: CrowdRun) -> dict[str, np.ndarray]:
     span = run.crowd.response.beam.length_m
     for j, (w, r) in enumerate(zip(run.crowd.walkers, run.rigid, strict=True)):
         ped = w.pedestrian
-        rigid_peak = float(np.max(_rigid_problem(ped, w).evaluate(r.coeffs).wrench[1].val))
-        grf = w.problem.evaluate(w.solution.coeffs).wrench[1].val
+        rigid_ev = _rigid_problem(ped, w).evaluate(r.coeffs, derivatives=False)
+        rigid_peak = float(np.max(rigid_ev.wrench[1].val))
+        grf = w.problem.evaluate(w.solution.coeffs, derivatives=False).wrench[1].val
         x = np.nanmean(w.loads.x_m, axis=1)
         on = (x >= 0.0) & (x <= span)
         bridge_peak = float(np.max(grf[on])) if np.any(on) else float(np.max(grf))

@@ -82,7 +82,9 @@ class RigidRun:
 
     def table(self) -> dict[str, np.ndarray]:
         """The ``gait_cycle.csv`` table."""
-        return gait_table(self.problem, self.problem.evaluate(self.solution.coeffs))
+        # the tables are values: the evaluation without derivatives (equal to rounding)
+        ev = self.problem.evaluate(self.solution.coeffs, derivatives=False)
+        return gait_table(self.problem, ev)
 
 
 def run_rigid(scenario: Scenario, progress: Progress | None = stderr_progress,
@@ -171,7 +173,7 @@ def midspan_cycle(bridge: BridgeRun) -> int:
     """Index of the gait cycle whose mid-cycle hip position is nearest midspan."""
     c = bridge.coupled
     per = c.problem.settings.grid_points
-    ev = c.problem.evaluate(c.solution.coeffs)
+    ev = c.problem.evaluate(c.solution.coeffs, derivatives=False)
     hip_x = ev.q[:, c.problem.walker.q_index["base_x"]] + c.x_entry_m
     mid = hip_x[per // 2 :: per][: c.plan.cycles_on_span]
     return int(np.argmin(np.abs(mid - 0.5 * c.response.beam.length_m)))
@@ -186,7 +188,7 @@ def bridge_gait_table(bridge: BridgeRun) -> dict[str, np.ndarray]:
     c = bridge.coupled
     per = c.problem.settings.grid_points
     k = midspan_cycle(bridge)
-    ev = c.problem.evaluate(c.solution.coeffs)
+    ev = c.problem.evaluate(c.solution.coeffs, derivatives=False)
     table = gait_table(c.problem, ev, slice(k * per, (k + 1) * per))
     shift = c.problem.walker.total_mass_kg * (c.a_g_produced_m_s2 - c.a_g_used_m_s2)
     rows = slice(k * per, (k + 1) * per)
@@ -245,7 +247,7 @@ def crossing_table(rigid: RigidRun, bridge: BridgeRun) -> dict[str, np.ndarray]:
     total = nan.copy()
     total[:n_load] = fz
     table["force_total_N"] = total
-    rigid_fz = rigid.problem.evaluate(rigid.solution.coeffs).wrench[1].val
+    rigid_fz = rigid.problem.evaluate(rigid.solution.coeffs, derivatives=False).wrench[1].val
     r = nan.copy()
     r[:n_load] = np.resize(rigid_fz, n_load)
     table["force_total_rigid_N"] = r
@@ -267,7 +269,7 @@ def _finite(x: float) -> float | None:
 def rigid_summary(rigid: RigidRun) -> dict[str, object]:
     """The ``rigid`` object of ``summary.json``."""
     s = rigid.solution
-    ev = rigid.problem.evaluate(s.coeffs)
+    ev = rigid.problem.evaluate(s.coeffs, derivatives=False)
     weight = rigid.problem.weight_n
     peak = float(np.max(ev.wrench[1].val))
     peak_foot = float(max(np.max(ev.foot_fz[side].val) for side in SIDES))
@@ -297,7 +299,8 @@ def bridge_summary(rigid: RigidRun, bridge: BridgeRun) -> dict[str, object]:
     n_load = c.loads.t_s.size
     on_span = on_span_mask(c.loads, c.response.beam.length_m)
     peak = float(np.max(table["force_total_N"][:n_load][on_span]))
-    rigid_peak = float(np.max(rigid.problem.evaluate(rigid.solution.coeffs).wrench[1].val))
+    rigid_ev = rigid.problem.evaluate(rigid.solution.coeffs, derivatives=False)
+    rigid_peak = float(np.max(rigid_ev.wrench[1].val))
     cycle = bridge_gait_table(bridge)
     mid = midspan_cycle(bridge)
     span = c.response.beam.length_m
@@ -451,7 +454,8 @@ def _write_all(out: Path, scenario: Scenario, rigid: RigidRun, bridge: BridgeRun
         from hsi_pin.app.plots import plot_all
         from hsi_pin.gait.winter import winter_gait
 
-        stick = stick_figure_data(rigid.problem, rigid.problem.evaluate(rigid.solution.coeffs))
+        rigid_ev = rigid.problem.evaluate(rigid.solution.coeffs, derivatives=False)
+        stick = stick_figure_data(rigid.problem, rigid_ev)
         files.update(plot_all(out, rigid_table, hsi=hsi_table, crossing=crossing, stick=stick,
                               winter=winter_gait(), body_weight_n=rigid.problem.weight_n,
                               span_m=scenario.bridge.length_m if bridge else None))

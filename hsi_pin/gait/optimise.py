@@ -81,10 +81,14 @@ class SolverSettings:
         millimetre, or 0.08 N for an 80 kg walker.
     kkt_tolerance : float
         Largest accepted relative first-order optimality residual
-        ||∇f − Jᵀλ||∞ / max(1, ||∇f||∞). 1e-4 made the SQP's warm-started QP
-        fail on a 50-point rigid case, so it is not the default; with 1e-3
-        the walker–bridge loop reaches its 1e-3 tolerance on the default case
-        (:class:`hsi_pin.coupling.CouplingSettings`).
+        ||∇f − Jᵀλ||∞ / max(1, ||∇f||∞). The default is the loosest of
+        1e-3, 7e-4, 5e-4 and 3e-4 at which E_m has converged in the tolerance
+        (measured on the default and the paper's case, rigid and coupled):
+        the bridge E_m at 7e-4, 5e-4 and 3e-4 agree within 0.03 J (default)
+        and 0.12 J (paper's case), while 1e-3 stops 0.55–0.6 J above them, on
+        a flat direction of the cost that a stationarity residual of 1e-3
+        leaves unexplored (the rigid E_m agree within 0.08 J at all four).
+        1e-4 made the SQP's warm-started QP fail on a 50-point rigid case.
     restarts : int
         How often SLSQP is restarted from where its line search stalled
         short of feasibility.
@@ -112,7 +116,7 @@ class SolverSettings:
     max_iterations: int = 400
     tolerance: float = 1e-6
     feasibility_tolerance: float = 1e-4
-    kkt_tolerance: float = 1e-3
+    kkt_tolerance: float = 7e-4
     restarts: int = 2
     screening_margin: float = 0.02
     check_grid_factor: int = 4
@@ -429,7 +433,7 @@ def exchange_points(dense: GaitProblem, coeffs: np.ndarray, nodes_dt_s: float,
         Family name → times (s) of the minima, refined by a parabola through
         the check grid's three samples around each.
     """
-    g = dense.constraint_values(coeffs)
+    g = dense.row_values(coeffs)
     times = dense.row_times_s
     h = dense.dt_s
     known = known or {}
@@ -613,13 +617,14 @@ def optimise_gait(
         iterations=nit,
         message=verdict,
         wall_time_s=time.perf_counter() - start,
-        energy_j=problem.energy_per_cycle_j(x),
+        # the rows' problem has the same cost grid and holds the solver's last evaluation
+        energy_j=current.energy_per_cycle_j(x),
         max_violation=violation,
         kkt_residual=kkt,
         violations=current.violations_by_block(x),
         history=history,
         fine_max_violation=fine_violation,
-        fine_energy_j=dense.energy_per_cycle_j(x),
+        fine_energy_j=dense.energy_per_cycle_j(x, derivatives=False),
         fine_violations=dense.violations_by_block(x),
         constraint_points=points,
         exchange_rounds=rounds,
@@ -659,7 +664,7 @@ def event_points(problem: GaitProblem, coeffs: np.ndarray) -> dict[str, np.ndarr
     events = event_times(problem.gait, problem.cycles)
     times = np.concatenate([events - beside, events + beside])
     times = times[(times >= 0.0) & (times < problem.cycles * problem.gait.cycle_s)]
-    problem.constraint_values(coeffs)
+    problem.row_values(coeffs)  # sets problem.blocks
     names = {b.name for b in problem.blocks}
     return {name: times for name in sorted(names)
             if any(key in name for key in EVENT_FAMILIES)}

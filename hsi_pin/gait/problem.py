@@ -491,6 +491,7 @@ class GaitProblem:
         # (id of the sample set, with derivatives?) -> (coefficients' bytes, evaluation)
         self._cache: dict[tuple[int, bool], tuple[bytes, Evaluation]] = {}
         self._rows_cache: tuple[bytes, tuple[np.ndarray, np.ndarray]] | None = None
+        self._values_cache: tuple[bytes, np.ndarray] | None = None
         self._after_derivatives = False  # last call asked for derivatives (see values)
 
     def _clean_points(self, points: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -569,9 +570,11 @@ class GaitProblem:
             return ("l",)
         return SIDES
 
-    def evaluate(self, coeffs: np.ndarray) -> Evaluation:
-        """All per-sample quantities on the cost grid and their derivatives at ``coeffs``."""
-        return self._evaluate(coeffs, self._grid)
+    def evaluate(self, coeffs: np.ndarray, derivatives: bool = True) -> Evaluation:
+        """All per-sample quantities on the cost grid at ``coeffs``, and their derivatives
+        (the Jets' ``jac``) unless ``derivatives`` is False (values: a third to a quarter
+        of the cost, equal to rounding, see :meth:`values`)."""
+        return self._evaluate(coeffs, self._grid, derivatives)
 
     def _evaluate(self, coeffs: np.ndarray, samples: _Samples,
                   derivatives: bool = True) -> Evaluation:
@@ -780,17 +783,20 @@ class GaitProblem:
         """Objective = E_m / cost_scale (J per cycle over body weight × 0.1 m)."""
         return self.weight_n * 0.1
 
-    def energy_per_cycle_j(self, coeffs: np.ndarray, smooth: bool = False) -> float:
+    def energy_per_cycle_j(self, coeffs: np.ndarray, smooth: bool = False,
+                           derivatives: bool = True) -> float:
         """E_m per gait cycle, J: exact |τω| unless ``smooth``.
 
         Always the paper's E_m, whatever the cost (:meth:`cost_per_cycle_j`).
         From the powers the objective uses (the bridge split on several
-        cycles), always by the evaluation with derivatives, so that the value
-        does not depend on what happens to be cached (the value-only path's
+        cycles), by the evaluation with derivatives, so that the value does
+        not depend on what happens to be cached (the value-only path's
         ``pin.rnea`` differs from ``computeRNEADerivatives`` in the last bits);
         at a point the solver just evaluated it is a cache hit.
+        ``derivatives=False`` is for a problem the solver never evaluates (a
+        check grid): the value-only evaluation, a quarter of the cost there.
         """
-        powers = self._cost_powers(np.asarray(coeffs, dtype=float), derivatives=True)
+        powers = self._cost_powers(np.asarray(coeffs, dtype=float), derivatives=derivatives)
         return self._energy_per_cycle_j(powers, smooth)
 
     def _energy_per_cycle_j(self, powers: list[Jet], smooth: bool) -> float:
@@ -1236,14 +1242,31 @@ class GaitProblem:
         self._after_derivatives = True
         return self.constraint_rows(coeffs)[1]
 
+    def row_values(self, coeffs: np.ndarray) -> np.ndarray:
+        """g(c) for a verdict: the rows of :meth:`constraint_values` without their Jacobian.
+
+        The cached rows if the solver has just evaluated this point (then
+        bit-identical), else the value-only evaluation (equal to rounding,
+        :meth:`values`). A check grid's rows are only ever looked at: on the
+        9-cycle bridge the 4x check with its Jacobian cost as much as four
+        solver iterations, each time a solve ended.
+        """
+        coeffs = np.asarray(coeffs, dtype=float)
+        key = coeffs.tobytes()
+        if self._rows_cache is not None and self._rows_cache[0] == key:
+            return self._rows_cache[1][0]
+        if self._values_cache is None or self._values_cache[0] != key:
+            self._values_cache = (key, self._rows(coeffs, derivatives=False)[0])
+        return self._values_cache[1]
+
     def max_violation(self, coeffs: np.ndarray) -> float:
         """Largest violation max(0, −g) over all rows (units: module docstring)."""
-        g = self.constraint_values(coeffs)
+        g = self.row_values(coeffs)
         return float(max(0.0, -g.min()))
 
     def violations_by_block(self, coeffs: np.ndarray) -> dict[str, float]:
         """Largest violation per constraint family (nodes and constraint points together)."""
-        g = self.constraint_values(coeffs)
+        g = self.row_values(coeffs)
         out: dict[str, float] = {}
         for b in self.blocks:
             out[b.name] = max(out.get(b.name, 0.0), float(max(0.0, -g[b.rows].min())))

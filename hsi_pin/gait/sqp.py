@@ -230,7 +230,8 @@ class SQPResult:
         ``kkt_residual``, ``step_norm``, ``alpha``, ``qp_rows``,
         ``qp_iterations``, ``active``, ``penalty``, ``evaluations`` (so far),
         ``trials`` (points the line search tried), ``soc`` (1 when a
-        second-order correction was accepted).
+        second-order correction was accepted), ``predicted_decrease`` (|∇fᵀd|,
+        the QP model's decrease of f along the step).
     warm_start : SQPWarmStart
     """
 
@@ -432,7 +433,7 @@ def minimize_sqp(
                  "step_norm": float(np.max(np.abs(d))), "alpha": math.nan,
                  "qp_rows": int(rows.sum()), "qp_iterations": res.iterations,
                  "active": int(active.sum()), "penalty": rho, "evaluations": n_val,
-                 "soc": 0, "trials": 0, "restoration": 0}
+                 "soc": 0, "trials": 0, "restoration": 0, "predicted_decrease": predicted}
         feasible = viol <= s.feasibility_tolerance
         if feasible and kkt <= s.kkt_tolerance and compl <= s.kkt_tolerance:
             status = "converged"
