@@ -438,6 +438,11 @@ def section_grid(points: list[GridPoint], scenario: Scenario, default_n: int) ->
                    for p in points if p.cold is not None or p.from_winter]
     cold_changes = doubling_changes(cold_points) if len(cold_points) == len(points) else []
     cold_best = converged_density(cold_changes) if cold_changes else None
+    # the same density from two starts (its neighbour's optimum, Winter's gait): how far
+    # apart two optima of the same grid are, the resolution a change per doubling has
+    spread = {p.density: {k: relative_change(k, p.cold.scalars()[k], v)
+                          for k, v in p.warm.scalars().items()}
+              for p in points if p.cold is not None}
     verdict = (f"**{best} points per cycle** is the coarsest density whose doubling (and every "
                f"later doubling in the sweep) changes no measure by more than "
                f"{100 * CONVERGED_CHANGE:.0f} %"
@@ -492,6 +497,23 @@ def section_grid(points: list[GridPoint], scenario: Scenario, default_n: int) ->
              "From Winter's gait **no density in the sweep** keeps every later doubling within "
              f"{100 * CONVERGED_CHANGE:.0f} %."),
         ]),
+        *([] if not spread else [
+            "",
+            "Start dependence on one grid: the relative difference between the warm-started "
+            "optimum and the one from Winter's gait at the same density (both converged and "
+            "feasible on their 4x check; load factors relative to max(value, "
+            f"{LOAD_FACTOR_FLOOR} BW)). A change per doubling of this size is the flat cost's "
+            "spread of optima, not the grid:",
+            "",
+            md_table(["measure", *(str(n) for n in spread)],
+                     [[k, *(f"{100 * spread[n][k]:.2f} %" for n in spread)] for k in names]
+                     + [["largest", *(f"**{100 * max(spread[n].values()):.2f} %**"
+                                      for n in spread)]]),
+            *[f"\nOn the warm chain {n} -> {m} changes {k} by {100 * c[k]:.2f} %; the two "
+              f"optima at {m} points differ in it by {100 * spread[m][k]:.2f} %."
+              for n, m, c in evidence if n >= default_n and m in spread
+              for k in [max(c, key=c.get)] if c[k] > CONVERGED_CHANGE],
+        ]),
     ])
     data = {
         "densities": [p.density for p in points],
@@ -510,6 +532,7 @@ def section_grid(points: list[GridPoint], scenario: Scenario, default_n: int) ->
         "coarsest_converged_density": best,
         "relative_change_per_doubling_cold": {f"{n}->{m}": c for n, m, c in cold_changes},
         "coarsest_converged_density_cold": cold_best,
+        "start_dependence": spread,
         "default_density": default_n,
         "settings": settings,
     }
