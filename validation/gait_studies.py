@@ -449,6 +449,10 @@ def section_grid(points: list[GridPoint], scenario: Scenario, default_n: int) ->
                + (f", counting only the doublings between densities the solver iterated on "
                   f"({', '.join(f'{n} -> {m}' for n, m, _ in evidence)})" if zero else "")
                + "." if best is not None else
+               f"On this warm chain no doubling at or above {default_n} points compares two "
+               f"densities the solver iterated on (the warm starts at {', '.join(zero)} points "
+               f"were accepted without an iteration); the cold starts below decide."
+               if not any(n >= default_n for n, _, _ in evidence) else
                f"**No density in the sweep is grid-converged**: some measure changes by more than "
                f"{100 * CONVERGED_CHANGE:.0f} % at every doubling, up to "
                f"{points[-2].density} -> {points[-1].density}.")
@@ -476,7 +480,7 @@ def section_grid(points: list[GridPoint], scenario: Scenario, default_n: int) ->
         md_table(change_head, change_rows),
         "",
         (verdict[:-1] + " on this warm chain (see the cold starts below)."
-         if zero and cold_changes else verdict)
+         if zero and cold_changes and "cold starts below decide" not in verdict else verdict)
         + f" The default is {default_n} points per cycle.",
         *([] if not cold_changes else [
             "",
@@ -510,8 +514,9 @@ def section_grid(points: list[GridPoint], scenario: Scenario, default_n: int) ->
                      + [["largest", *(f"**{100 * max(spread[n].values()):.2f} %**"
                                       for n in spread)]]),
             *[f"\nOn the warm chain {n} -> {m} changes {k} by {100 * c[k]:.2f} %; the two "
-              f"optima at {m} points differ in it by {100 * spread[m][k]:.2f} %."
-              for n, m, c in evidence if n >= default_n and m in spread
+              f"optima at {m} points (warm, and from Winter's gait) differ in it by "
+              f"{100 * spread[m][k]:.2f} %."
+              for n, m, c in changes if n >= default_n and m in spread
               for k in [max(c, key=c.get)] if c[k] > CONVERGED_CHANGE],
         ]),
     ])
