@@ -46,6 +46,7 @@ from hsi_pin.gait.problem import (
     FORCE_COST_W_PER_NM,
     MARGARIA_NEGATIVE_WORK_WEIGHT,
     MARGARIA_POSITIVE_WORK_WEIGHT,
+    PASSIVE_GROUND,
     TORQUE_SMOOTHING_NM,
     GaitProblem,
     ProblemSettings,
@@ -440,6 +441,54 @@ def test_weighted_cost_equals_hand_computation(walker, problems, kind):
         assert p.objective(c) * p.cost_scale == pytest.approx(smooth, rel=1e-12)
 
 
+def independent_passive_ground(walker, p: GaitProblem, c: np.ndarray) -> np.ndarray:
+    """Per cycle [∫ Σ_j τ_j ω_j dt − ∫ a_g M ż_com dt] / body weight, m: τ, ω from Pinocchio's
+    RNEA with the foot forces, M ż_com from Pinocchio's centre-of-mass velocity."""
+    tau, omega = independent_torques_and_rates(walker, p, c)
+    ev = p.evaluate(c)
+    data = walker.model.createData()
+    vz = np.empty(p.t_s.size)
+    for k in range(p.t_s.size):
+        pin.centerOfMass(walker.model, data, ev.q[k], ev.v[k])
+        vz[k] = data.vcom[0][2]
+    per_sample = (tau * omega).sum(axis=1) - p.a_g * pin.computeTotalMass(walker.model) * vz
+    return per_sample.reshape(p.cycles, -1).sum(axis=1) * p.dt_s / p.weight_n
+
+
+@pytest.mark.parametrize("kind", ["lever_arm", "metabolic", "lever_arm_ag", "metabolic_ag"])
+def test_passive_ground_rows_are_the_work_balance_in_the_support_frame(walker, problems, kind):
+    """Each cycle's passive-ground row × body weight is ∫ Σ_j τ_j ω_j dt − ∫ a_g M ż_com dt,
+    with τ, ω from Pinocchio's RNEA with the foot forces and M ż_com from Pinocchio's
+    centre-of-mass velocity: independent of the row's algebra (the split's powers, G(q)·v).
+    On rigid ground it is the net joint work, positive minus negative."""
+    p = problems[kind] if kind in problems else make_problem(walker, kind)
+    for c in (start(p, walker), perturbed(p, walker, 5, 0.02)):
+        g = p.constraint_values(c)
+        block = next(b for b in p.blocks if b.name == PASSIVE_GROUND)
+        expected = independent_passive_ground(walker, p, c)
+        np.testing.assert_allclose(g[block.rows], expected, rtol=1e-9,
+                                   atol=1e-12 * np.abs(expected).max())
+        assert np.all(p.row_times_s[block.rows] == np.arange(p.cycles) * p.gait.cycle_s)
+        if p.cycles == 1:
+            parts = p.cost_breakdown_per_cycle(c)
+            assert g[block.rows][0] * p.weight_n == pytest.approx(
+                parts["positive_work_J"] - parts["negative_work_J"], rel=1e-12)
+    assert block.rows.stop - block.rows.start == p.cycles
+
+
+def test_passive_ground_can_be_switched_off(walker):
+    """passive_ground=False drops exactly its rows (the paper has none)."""
+    on = GaitProblem(walker, GaitParameters(), ProblemSettings(grid_points=40))
+    off = GaitProblem(walker, GaitParameters(), ProblemSettings(grid_points=40,
+                                                                passive_ground=False))
+    c = start(on, walker)
+    g_on, g_off = on.constraint_values(c), off.constraint_values(c)
+    assert g_on.size == g_off.size + 1
+    assert PASSIVE_GROUND in {b.name for b in on.blocks}
+    assert PASSIVE_GROUND not in {b.name for b in off.blocks}
+    np.testing.assert_array_equal(g_on[:-1], g_off)
+
+
 def test_margaria_weights_and_force_cost_are_the_literature_values():
     """η+ = 25 %, η− = −120 % (Margaria) and 8.0 W for 22 or 11 N m (van der Zee & Kuo)."""
     assert MARGARIA_POSITIVE_WORK_WEIGHT == pytest.approx(4.0)
@@ -493,7 +542,8 @@ def test_symmetric_problem_equals_asymmetric_with_mirrored_coefficients(walker):
     for name, value in v_sym.items():
         assert v_asym[name] == pytest.approx(value, abs=1e-9), name
         mirrored = name.replace("_l ", "_r ").replace(" l ", " r ")
-        assert mirrored != name or "GRF" in name or name.startswith("hat ")
+        assert (mirrored != name or "GRF" in name or name.startswith("hat ")
+                or name == PASSIVE_GROUND)
         assert v_asym[mirrored] == pytest.approx(value, abs=1e-9), mirrored
 
 
@@ -640,7 +690,9 @@ def test_violations_match_independent_recomputation(walker, problems, kind):
     p = problems[kind]
     for c in (start(p, walker), perturbed(p, walker, 13, 0.03)):
         got = p.violations_by_block(c)
-        expected = independent_violations(walker, p, c)
+        expected = {**independent_violations(walker, p, c),
+                    PASSIVE_GROUND: max(0.0, -float(independent_passive_ground(walker, p, c)
+                                                    .min()))}
         # Fz ≥ 0 may have no rows of its own: the two friction rows of a loaded
         # foot add up to 2 μ Fz / BW, so friction is violated by ≥ μ × the GRF
         # violation
@@ -708,6 +760,8 @@ def test_cop_of_loaded_foot_is_on_its_patch_reference(walker, problems):
         ("negative_work_weight", "1"),
         ("torque_cost_w_per_nm", -0.1),
         ("torque_cost_w_per_nm", float("inf")),
+        ("passive_ground", 1),
+        ("passive_ground", "yes"),
     ],
 )
 def test_problem_settings_reject_bad_values(key, value):

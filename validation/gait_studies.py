@@ -635,6 +635,8 @@ def cost_options() -> list[Option]:
                problem={**work, "torque_cost_w_per_nm": low}),
         Option(f"the same + force-maintenance cost {high:.2f} W/(N m) (high)",
                problem={**work, "torque_cost_w_per_nm": high}, quick=True),
+        Option("Margaria's weights without the passive-ground row (the floor may supply work)",
+               problem={**work, "passive_ground": False}),
     ]
 
 

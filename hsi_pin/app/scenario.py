@@ -18,7 +18,8 @@ literal case)::
     [problem]           # hsi_pin.gait.ProblemSettings
     grid_points, contact_band_m, cop_margin_m, swing_clearance_m,
     power_smoothing_w, positive_work_weight, negative_work_weight,
-    torque_cost_w_per_nm (the cost; 1, 1, 0: the paper's E_m), segment_limits_rad
+    torque_cost_w_per_nm (the cost; 1, 1, 0: the paper's E_m), passive_ground (the
+    ground does no net work on the walker; false: the paper), segment_limits_rad
 
     [solver]            # hsi_pin.gait.SolverSettings
     method, max_iterations, tolerance, feasibility_tolerance, kkt_tolerance, ...
@@ -551,7 +552,8 @@ _COMMENTS = {
             "(fraction of the cycle). load_sharing: \"lever_arm\" (default, from the moment "
             "balance), \"linear\" (paper's D(t)) or \"ren2008\".",
     "problem": "The gait problem: grid_points per gait cycle (even), the contact model (m, W), "
-               "the cost's options; they change the optimum: report them.",
+               "the cost's options, passive_ground (the ground does no net work on the "
+               "walker; false: the paper); they change the optimum: report them.",
     "solver": "The optimiser (sqp, slsqp or trust-constr): iteration limits and acceptance "
               "tolerances.",
     "bridge": "The paper's Table 1 as its results need it (frequencies used as Hz). For a "

@@ -64,7 +64,16 @@ Constraint rows, all written as g(c) ≥ 0, in these units:
 * lever arm: F_iz ≥ 0 of each foot in double support — body weights;
 * each centre of pressure within its contact patch, (c_i − lo_i) F_z / W and
   (hi_i − c_i) F_z / W — metres weighted by the total vertical force in body
-  weights (no division by a force that may vanish).
+  weights (no division by a force that may vanish);
+* a passive ground (``passive_ground``), one row per cycle: the ground does
+  no net work on the walker, [∫ Σ_j τ_j ω_j dt − ∫ a_g (G(q)·v)/g dt] / W ≥ 0
+  over the cycle — metres (J per N). In the support's frame the walker's
+  energy repeats every cycle, so the ground's work is minus the joints' work
+  minus that of the support's inertial force −M a_g, whose power is
+  −a_g M ż_com = −a_g G(q)·v / g (G = ∂V/∂q, V = M g z_com). The contact model
+  lets the ground do work (a centre of pressure moving over its patch, a
+  contact point within its band); a cost that rewards negative joint work
+  (w+ > w−) would otherwise take energy from the floor.
 
 A violation of 1e-4 is thus 0.1 mm, 1e-4 rad, or 1e-4 body weights. Stride
 length x_ankle(T) − x_ankle(0) = V T and periodicity hold by construction
@@ -215,6 +224,13 @@ class ProblemSettings:
         work). Default 0 (off); literature range :data:`FORCE_COST_W_PER_NM`
         (0.36–0.72, van der Zee & Kuo 2021, R10), in the same metabolic
         joules as the Margaria-weighted work.
+    passive_ground : bool
+        Impose the passive-ground row per cycle (module docstring). Default
+        True: a floor or a deck supplies no energy to the walker. False
+        reproduces the paper, which has no such row; at the E_m optimum it is
+        not active (net joint work +3.7 J per cycle on the default case), with
+        Margaria's weights it is (the free optimum takes 10.7 J per cycle from
+        the floor).
     joint_limits_rad : dict, optional
         ``{"hip": (lo, hi), ...}`` in hsi_pin's joint angles; default: the
         walker URDF's limits.
@@ -231,6 +247,7 @@ class ProblemSettings:
     positive_work_weight: float = 1.0
     negative_work_weight: float = 1.0
     torque_cost_w_per_nm: float = 0.0
+    passive_ground: bool = True
     joint_limits_rad: dict[str, tuple[float, float]] | None = None
     segment_limits_rad: dict[str, tuple[float, float]] = field(
         default_factory=lambda: dict(SEGMENT_LIMITS_RAD))
@@ -268,11 +285,16 @@ class ProblemSettings:
         require(is_real(self.torque_cost_w_per_nm) and self.torque_cost_w_per_nm >= 0
                 and math.isfinite(self.torque_cost_w_per_nm), owner, "torque_cost_w_per_nm",
                 self.torque_cost_w_per_nm, "a non-negative number in W per N m")
+        require(isinstance(self.passive_ground, (bool, np.bool_)), owner, "passive_ground",
+                self.passive_ground, "true or false")
         if self.joint_limits_rad is not None:
             _check_limits(owner, "joint_limits_rad", self.joint_limits_rad, JOINT_KINDS)
         _check_limits(owner, "segment_limits_rad", self.segment_limits_rad, SEGMENT_KINDS)
         require_bounds(owner, self, self.BOUNDS)
 
+
+PASSIVE_GROUND = "passive ground"
+"""Name of the passive-ground row family (one row per cycle)."""
 
 DENSE_GRID_FACTOR = 8
 """A problem that is only evaluated (the solver's dense re-check, a measurement grid) may
@@ -1021,10 +1043,64 @@ class GaitProblem:
                 times.append(samples.t_s[rows])
                 families.append(np.full(rows.size, name, dtype=object))
                 start += rows.size
+        if self.settings.passive_ground:
+            val, jac = self._passive_ground(coeffs, derivatives)
+            values.append(val)
+            if derivatives:
+                jacs.append(jac)
+            blocks.append(ConstraintBlock(PASSIVE_GROUND, slice(start, start + val.size)))
+            times.append(np.arange(self.cycles) * self.gait.cycle_s)
+            families.append(np.full(val.size, PASSIVE_GROUND, dtype=object))
         self.blocks = blocks
         self.row_times_s = np.concatenate(times)
         self.row_family = np.concatenate(families)
         return np.concatenate(values), (np.vstack(jacs) if derivatives else None)
+
+    def _passive_ground(self, coeffs: np.ndarray, derivatives: bool
+                        ) -> tuple[np.ndarray, np.ndarray | None]:
+        """The passive-ground rows, one per cycle (module docstring), m; and their Jacobian.
+
+        The joints' work per cycle from the cost's powers (the bridge split on
+        several cycles); on a moving support minus ∫ a_g G(q)·v / g dt, with
+        G(q)·v on one cycle (the motion relative to the support repeats).
+        """
+        powers = self._cost_powers(coeffs, derivatives)
+        m = self.settings.grid_points
+        work = sum(p.val for p in powers).reshape(self.cycles, m).sum(axis=1) * self.dt_s
+        d_work = (sum(p.jac for p in powers).reshape(self.cycles, m, -1).sum(axis=1)
+                  * self.dt_s if derivatives else None)
+        if self._moving_support:
+            gv, d_gv = self._gravity_power_one_cycle(coeffs, derivatives)
+            a_g = self.a_g.reshape(self.cycles, m) * (self.dt_s / GRAVITY_M_S2)
+            work = work - a_g @ gv
+            if derivatives:
+                d_work = d_work - a_g @ d_gv
+        scale = 1.0 / self.weight_n
+        return work * scale, (d_work * scale if derivatives else None)
+
+    def _gravity_power_one_cycle(self, coeffs: np.ndarray, derivatives: bool
+                                 ) -> tuple[np.ndarray, np.ndarray | None]:
+        """G(q)·v = M g ż_com on the grid's first cycle, W, shape (m,); and d/dc, (m, nc)."""
+        maps, offsets = self._grid_one_cycle_maps
+        q = maps[0] @ coeffs + offsets[0]
+        v = maps[1] @ coeffs + offsets[1]
+        if not derivatives:
+            return np.einsum("ki,ki->k", generalized_gravity(self.body, q), v), None
+        grav, dgrav = generalized_gravity(self.body, q, derivative=True)
+        gv = np.einsum("ki,ki->k", grav, v)
+        d_gv = (np.einsum("kij,ki,kjc->kc", dgrav, v, maps[0])
+                + np.einsum("ki,kic->kc", grav, maps[1]))
+        return gv, d_gv
+
+    @cached_property
+    def _grid_one_cycle_maps(self) -> tuple[np.ndarray, np.ndarray]:
+        """The affine maps to q, v on the grid's first cycle (phases of every cycle)."""
+        if self.cycles == 1:
+            return self._grid.maps, self._grid.offsets
+        twin = self._one_cycle.get(id(self._grid))
+        if twin is not None:
+            return twin.maps, twin.offsets
+        return self.basis.kinematics_maps(self.t_s[:self.settings.grid_points])
 
     # ------------------------------------------------------------------
     # the bridge split
