@@ -29,7 +29,7 @@ from hsi_pin.body.walker import SIDES
 from hsi_pin.errors import ParameterError, ScenarioError
 from hsi_pin.gait.optimise import SolverSettings, exchange_points, initial_guess, optimise_gait
 from hsi_pin.gait.parameters import GaitParameters
-from hsi_pin.gait.problem import GaitProblem, ProblemSettings
+from hsi_pin.gait.problem import PASSIVE_GROUND, GaitProblem, ProblemSettings
 
 
 def test_rows_between_nodes_equal_rows_of_a_denser_grid(walker):
@@ -47,11 +47,16 @@ def test_rows_between_nodes_equal_rows_of_a_denser_grid(walker):
     points = {b.name: times for b in dense.blocks}
     with_points = coarse.with_constraint_points(points)
     g = with_points.constraint_values(c)
-    n_nodes = coarse.constraint_values(c).size
-    assert g.size > n_nodes
-    np.testing.assert_array_equal(g[:n_nodes], coarse.constraint_values(c))
+    # the nodes' rows first, then the points', then the passive-ground rows (per cycle)
+    g_coarse = coarse.constraint_values(c)
+    passive = [b.rows for b in coarse.blocks if b.name == PASSIVE_GROUND]
+    n_nodes = passive[0].start if passive else g_coarse.size
+    assert g.size > g_coarse.size
+    np.testing.assert_array_equal(g[:n_nodes], g_coarse[:n_nodes])
+    if passive:
+        np.testing.assert_array_equal(g[g.size - (g_coarse.size - n_nodes):], g_coarse[n_nodes:])
     compared = 0
-    for k in range(n_nodes, g.size):
+    for k in range(n_nodes, g.size - (g_coarse.size - n_nodes)):
         name, t = with_points.row_family[k], with_points.row_times_s[k]
         match = np.flatnonzero((dense.row_family == name) & np.isclose(dense.row_times_s, t))
         assert match.size == 1, (name, t)

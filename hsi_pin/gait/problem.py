@@ -995,7 +995,8 @@ class GaitProblem:
     def constraint_rows(self, coeffs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """All inequality rows g(c) ≥ 0 and their Jacobian (rows × nc).
 
-        The grid nodes' rows come first, then those at the constraint points.
+        The grid nodes' rows come first, then those at the constraint points,
+        then the passive-ground rows (one per cycle, a quadrature on the grid).
         ``self.blocks`` names the families, ``self.row_times_s`` gives each
         row's time and ``self.row_family`` its family name.
         """
