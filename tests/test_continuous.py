@@ -51,12 +51,12 @@ def test_rows_between_nodes_equal_rows_of_a_denser_grid(walker):
     g_coarse = coarse.constraint_values(c)
     passive = [b.rows for b in coarse.blocks if b.name == PASSIVE_GROUND]
     n_nodes = passive[0].start if passive else g_coarse.size
-    assert g.size > g_coarse.size
+    n_points = g.size - g_coarse.size  # the constraint points' rows, between the two
+    assert n_points > 0
     np.testing.assert_array_equal(g[:n_nodes], g_coarse[:n_nodes])
-    if passive:
-        np.testing.assert_array_equal(g[g.size - (g_coarse.size - n_nodes):], g_coarse[n_nodes:])
+    np.testing.assert_array_equal(g[n_nodes + n_points:], g_coarse[n_nodes:])
     compared = 0
-    for k in range(n_nodes, g.size - (g_coarse.size - n_nodes)):
+    for k in range(n_nodes, n_nodes + n_points):
         name, t = with_points.row_family[k], with_points.row_times_s[k]
         match = np.flatnonzero((dense.row_family == name) & np.isclose(dense.row_times_s, t))
         assert match.size == 1, (name, t)

@@ -443,6 +443,9 @@ def section_grid(points: list[GridPoint], scenario: Scenario, default_n: int) ->
     spread = {p.density: {k: relative_change(k, p.cold.scalars()[k], v)
                           for k, v in p.warm.scalars().items()}
               for p in points if p.cold is not None}
+    # no doubling at or above the default compares two iterated densities: the warm chain
+    # gives no verdict there, and says so instead of one
+    warm_silent = best is None and not any(n >= default_n for n, _, _ in evidence)
     verdict = (f"**{best} points per cycle** is the coarsest density whose doubling (and every "
                f"later doubling in the sweep) changes no measure by more than "
                f"{100 * CONVERGED_CHANGE:.0f} %"
@@ -452,7 +455,7 @@ def section_grid(points: list[GridPoint], scenario: Scenario, default_n: int) ->
                f"On this warm chain no doubling at or above {default_n} points compares two "
                f"densities the solver iterated on (the warm starts at {', '.join(zero)} points "
                f"were accepted without an iteration); the cold starts below decide."
-               if not any(n >= default_n for n, _, _ in evidence) else
+               if warm_silent else
                f"**No density in the sweep is grid-converged**: some measure changes by more than "
                f"{100 * CONVERGED_CHANGE:.0f} % at every doubling, up to "
                f"{points[-2].density} -> {points[-1].density}.")
@@ -480,7 +483,7 @@ def section_grid(points: list[GridPoint], scenario: Scenario, default_n: int) ->
         md_table(change_head, change_rows),
         "",
         (verdict[:-1] + " on this warm chain (see the cold starts below)."
-         if zero and cold_changes and "cold starts below decide" not in verdict else verdict)
+         if zero and cold_changes and not warm_silent else verdict)
         + f" The default is {default_n} points per cycle.",
         *([] if not cold_changes else [
             "",
